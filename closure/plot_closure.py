@@ -10,6 +10,7 @@ import json
 import math
 import os
 import sys
+import textwrap
 
 import matplotlib
 matplotlib.use('Agg')
@@ -57,8 +58,10 @@ def main(out):
             b.plot(xs, [float(r['residual_after']) / float(r['sigma']) for r in pts], 'rs--', ms=3, label='after')
         b.set_ylabel('(data - model) / sigma')
         b.legend(fontsize=8)
-    fig.suptitle('%s: %s (chi2 %.3g -> %.3g, noise level %.3g)' % (
-        rep['setup'], rep['verdict'], rep['chi2_before'], rep['chi2_after'], rep['noise_limit_chi2']), fontsize=10)
+    title = '%s: %s (chi2 %.3g -> %.3g, noise level %.3g)' % (
+        rep['setup'], rep['verdict'], rep['chi2_before'], rep['chi2_after'], rep['noise_limit_chi2'])
+    # wrapped to the figure's width (about 6.5 characters per 0.1 inch at fontsize 10)
+    fig.suptitle('\n'.join(textwrap.wrap(title, int(fig.get_figwidth() * 11))), fontsize=10)
     fig.tight_layout()
     fig.savefig(os.path.join(out, 'closure.png'), dpi=110)
 

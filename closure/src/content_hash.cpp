@@ -78,6 +78,9 @@ void walk(const std::string& file, std::map<std::string, std::string>& vars, std
     }
     if (word != "include") continue;
     ls >> arg;
+    // a file the run writes into its own output folder and then includes (in.hload's couple.in) is made from
+    // the inputs already hashed: not an input
+    if (arg.rfind("${out}/", 0) == 0) continue;
     std::string path = substitute(arg, vars);
     if (path.find('$') != std::string::npos) unresolved.insert(path);
     else walk(path, vars, seen, unresolved);

@@ -20,7 +20,8 @@ class ContentHash {
 };
 
 // The input file and, recursively, every file it includes ("include PATH" lines, with ${var} and $var replaced
-// from `vars`). Paths that still hold an unknown variable are returned in `unresolved`.
+// from `vars`). Paths that still hold an unknown variable are returned in `unresolved`. Includes of
+// ${out}/... are files the run itself writes (from the hashed inputs) and are skipped.
 std::set<std::string> input_closure(const std::string& input, const std::map<std::string, std::string>& vars,
                                     std::set<std::string>& unresolved);
 

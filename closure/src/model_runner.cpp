@@ -62,10 +62,19 @@ ModelRunner::ModelRunner(const Setup& setup, std::string cache_root, int jobs)
     : setup_(setup), cache_root_(std::move(cache_root)), jobs_(jobs < 1 ? 1 : jobs) {
   if (!exists(setup_.lmp_binary))
     throw ClosureError(setup_.file + ": [model] lmp = '" + setup_.lmp_binary + "' does not exist");
-  ContentHash h;
-  h.add_file(setup_.lmp_binary);   // the binary's identity is its bytes (our styles are linked in statically)
-  binary_hash_ = h.hex();
+  for (const auto& b : setup_.hashed_binaries)
+    if (!exists(b)) throw ClosureError(setup_.file + ": [model] hashed_binaries: '" + b + "' does not exist");
+  binary_hash_ = binaries_hash();
   make_dirs(cache_root_);
+}
+
+// The binaries' identity is their bytes (our styles are linked into lmp statically; the partner is a program).
+std::string ModelRunner::binaries_hash() const {
+  ContentHash h;
+  h.add_file(setup_.lmp_binary);
+  if (setup_.hashed_binaries.empty()) return h.hex();   // the same keys as before hashed_binaries existed
+  for (const auto& b : setup_.hashed_binaries) h.add_file(b);
+  return h.hex();
 }
 
 RunRequest ModelRunner::request(long seed, const std::map<std::string, double>& strengths) const {
@@ -80,11 +89,9 @@ RunRequest ModelRunner::request(long seed, const std::map<std::string, double>& 
 std::string ModelRunner::key(const RunRequest& r) const {
   {
     // the binary is hashed again for every key: a rebuild during an analysis would mix two models in it
-    ContentHash b;
-    b.add_file(setup_.lmp_binary);
-    if (b.hex() != binary_hash_)
-      throw ClosureError(setup_.lmp_binary + " changed during the analysis (rebuilt?): its runs would mix two "
-                         "models; run the analysis again");
+    if (binaries_hash() != binary_hash_)
+      throw ClosureError(setup_.lmp_binary + " or a hashed binary changed during the analysis (rebuilt?): its runs "
+                         "would mix two models; run the analysis again");
   }
   ContentHash h;
   h.add("binary:" + binary_hash_);

@@ -33,6 +33,7 @@ class ModelRunner {
   double seconds_in_runs() const { return seconds_in_runs_; }
 
  private:
+  std::string binaries_hash() const;
   std::string key(const RunRequest& r) const;
   std::string command(const RunRequest& r, const std::string& out_dir) const;
   // check_file: the file a good run must leave; parse: read it as the run's CSV table

@@ -129,7 +129,7 @@ Setup load_setup(const std::string& path, const std::map<std::string, std::strin
   std::set<std::string> names;
   for (auto& s : c.sections) {
     if (s.type == "model") {
-      check_keys(c, s, {"name", "command", "lmp", "hashed_inputs", "include_root_var", "output", "abscissa_sim",
+      check_keys(c, s, {"name", "command", "lmp", "hashed_binaries", "hashed_inputs", "include_root_var", "output", "abscissa_sim",
                         "abscissa_data", "abscissa_unit", "abscissa_sigma", "abscissa_sigma_label", "data",
                         "python", "plot_script", "prepare_overrides", "prepare_output", "prepare_pass"},
                  {"name", "command", "lmp", "output", "abscissa_sim", "abscissa_data", "abscissa_unit"});
@@ -140,6 +140,8 @@ Setup load_setup(const std::string& path, const std::map<std::string, std::strin
       std::istringstream hs(get(s, "hashed_inputs"));
       std::string f;
       while (hs >> f) st.hashed_inputs.push_back(resolve(base, f));
+      std::istringstream hb(get(s, "hashed_binaries"));
+      while (hb >> f) st.hashed_binaries.push_back(resolve(base, f));
       st.include_root_var = get(s, "include_root_var");
       st.output_file = get(s, "output");
       st.abscissa_sim = get(s, "abscissa_sim");

@@ -70,6 +70,8 @@ struct Setup {
   std::string abscissa_sigma_label;
   std::string output_file;             // relative to the run folder
   std::vector<std::string> hashed_inputs;  // files whose content (and includes) keys the cache
+  std::vector<std::string> hashed_binaries;  // further programs the model runs (e.g. the shellfe partner): their
+                                             // bytes key the cache, as lmp's do
   std::string include_root_var;        // variable that ${...}-prefixes include paths (e.g. inputs)
   std::string lmp_binary;
   std::string python;

@@ -65,12 +65,11 @@ void ShellMeshContactTap::add_particle_contribution(int ip, double *frc, double 
   contacts_.push_back(c);
 }
 
-std::vector<ShellMeshContactTap::Contact> ShellMeshContactTap::sorted_contacts() const {
-  std::vector<Contact> out = contacts_;
-  std::sort(out.begin(), out.end(), [](const Contact &a, const Contact &b) {
+const std::vector<ShellMeshContactTap::Contact> &ShellMeshContactTap::sorted_contacts() {
+  std::sort(contacts_.begin(), contacts_.end(), [](const Contact &a, const Contact &b) {
     return a.tri_id != b.tri_id ? a.tri_id < b.tri_id : a.atom_tag < b.atom_tag;
   });
-  return out;
+  return contacts_;
 }
 
 }  // namespace LAMMPS_NS

@@ -41,9 +41,9 @@ class ShellMeshContactTap : public MeshModule {
   void set_recording(bool on) { recording_ = on; }
   void clear() { contacts_.clear(); }
   const std::vector<Contact> &contacts() const { return contacts_; }
-  // The contacts sorted by (triangle id, atom tag): summing in this order gives the same bits whatever the local
-  // element order.
-  std::vector<Contact> sorted_contacts() const;
+  // Sorts the recorded contacts by (triangle id, atom tag), in place, and returns them: summing in this order gives
+  // the same bits whatever the local element order.
+  const std::vector<Contact> &sorted_contacts();
   FixMeshSurface *fix() { return fix_mesh; }
 
  private:

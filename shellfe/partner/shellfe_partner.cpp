@@ -69,7 +69,12 @@ void ShellfePartner::advance(std::int64_t, double dt) {
   time_ += dt;
   last_dt_ = dt;
   prev_face_ = positions();
-  for (const PrescribedMotion &m : motions_) solver_->set_prescribed(m.set, m.dof, m.velocity * time_);
+  for (const PrescribedMotion &m : motions_) {
+    if (solver_->problem().spring_on(m.set, m.dof))
+      solver_->set_spring_anchor(m.set, m.dof, m.velocity * time_);  // the actuator behind a compliant frame
+    else
+      solver_->set_prescribed(m.set, m.dof, m.velocity * time_);
+  }
   if (solver_->problem().analysis.dynamic)
     solver_->advance(dt);
   else

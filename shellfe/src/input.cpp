@@ -34,6 +34,11 @@ struct Line {
   Eigen::Vector3d vec(size_t i, const std::string &what) const {
     return Eigen::Vector3d(num(i, what), num(i + 1, what), num(i + 2, what));
   }
+  // Six numbers from word i on: xlo xhi ylo yhi zlo zhi (the box of `nodeset ... box` and `elemset ... box`).
+  void box(size_t i, Eigen::Vector3d &lo, Eigen::Vector3d &hi) const {
+    lo = Eigen::Vector3d(num(i, "xlo"), num(i + 2, "ylo"), num(i + 4, "zlo"));
+    hi = Eigen::Vector3d(num(i + 1, "xhi"), num(i + 3, "yhi"), num(i + 5, "zhi"));
+  }
   const std::string &str(size_t i, const std::string &what) const {
     if (i >= w.size()) fail("missing " + what);
     return w[i];
@@ -113,8 +118,8 @@ Problem parse_input(const std::string &text, const std::string &origin) {
       const std::string &name = l.str(1, "set name");
       const std::string &how = l.str(2, "'box' or 'nodes'");
       if (how == "box") {
-        Eigen::Vector3d lo(l.num(3, "xlo"), l.num(5, "ylo"), l.num(7, "zlo"));
-        Eigen::Vector3d hi(l.num(4, "xhi"), l.num(6, "yhi"), l.num(8, "zhi"));
+        Eigen::Vector3d lo, hi;
+        l.box(3, lo, hi);
         try {
           p.mesh.add_box_node_set(name, lo, hi);
         } catch (const Error &e) {
@@ -137,8 +142,8 @@ Problem parse_input(const std::string &text, const std::string &origin) {
       const std::string &name = l.str(1, "set name");
       const std::string &how = l.str(2, "'box'");
       if (how != "box") l.fail("unknown kind '" + how + "' (allowed: box)");
-      Eigen::Vector3d lo(l.num(3, "xlo"), l.num(5, "ylo"), l.num(7, "zlo"));
-      Eigen::Vector3d hi(l.num(4, "xhi"), l.num(6, "yhi"), l.num(8, "zhi"));
+      Eigen::Vector3d lo, hi;
+      l.box(3, lo, hi);
       try {
         p.mesh.add_box_element_set(name, lo, hi);
       } catch (const Error &e) {
@@ -187,6 +192,24 @@ Problem parse_input(const std::string &text, const std::string &origin) {
         }
       if (t.dofs.empty()) l.fail("no dof given (allowed: ux uy uz rx ry rz)");
       p.ties.push_back(t);
+    } else if (cmd == "spring") {
+      // spring NODESET DOF K [rigid] [anchor VALUE]
+      SupportSpring sp;
+      sp.set = l.str(1, "node set");
+      try {
+        p.mesh.node_set(sp.set);
+        sp.dof = dof_from_name(l.str(2, "dof"));
+      } catch (const Error &e) {
+        l.fail(e.what());
+      }
+      sp.k = l.num(3, "stiffness k");
+      if (!(sp.k > 0) || !std::isfinite(sp.k)) l.fail("stiffness '" + l.w[3] + "' not allowed: must be > 0 and finite");
+      for (size_t i = 4; i < l.w.size();) {
+        if (l.w[i] == "rigid") sp.rigid = true, ++i;
+        else if (l.w[i] == "anchor") sp.anchor = l.num(i + 1, "anchor"), i += 2;
+        else l.fail("unknown keyword '" + l.w[i] + "' (allowed: rigid anchor)");
+      }
+      p.springs.push_back(sp);
     } else if (cmd == "force") {
       NodalLoad f;
       f.set = l.str(1, "node set");
@@ -273,10 +296,6 @@ Problem parse_input(const std::string &text, const std::string &origin) {
         if (l.w.size() != 6 || l.w[4] != "velocity") l.fail("syntax: partner head NODESET DOF velocity V");
         h.velocity = l.num(5, "velocity");
         if (!std::isfinite(h.velocity)) l.fail("velocity '" + l.w[5] + "' not allowed: must be finite");
-        // the head dof must be a prescribed one; add it (value 0 until the partner moves it) if not given by `fix`
-        bool given = false;
-        for (const Prescribed &c : p.prescribed) given = given || (c.set == h.set && c.dof == h.dof);
-        if (!given) p.prescribed.push_back({h.set, h.dof, 0.0});
         p.partner.heads.push_back(h);
       } else if (what == "reaction") {
         const std::string &set = l.str(2, "node set");
@@ -296,10 +315,18 @@ Problem parse_input(const std::string &text, const std::string &origin) {
         l.fail("unknown kind '" + what + "' (allowed: plate head reaction motion)");
       }
     } else {
-      l.fail("unknown command (allowed: material plate mesh nodeset elemset fix tie force pressure surface_load analysis output partner)");
+      l.fail("unknown command (allowed: material plate mesh nodeset elemset fix tie spring force pressure surface_load analysis output partner)");
     }
   }
   if (!have_material) throw Error(origin + ": no 'material' command (E, nu, thickness are required)");
+  // A partner head moves its dof: a prescribed one (added, value 0 until the partner moves it, unless `fix` gave
+  // it), or, if a `spring` holds that dof, the spring's support (an actuator behind a compliant loading frame).
+  for (const PartnerSpec::Head &h : p.partner.heads) {
+    if (p.spring_on(h.set, h.dof)) continue;
+    bool given = false;
+    for (const Prescribed &c : p.prescribed) given = given || (c.set == h.set && c.dof == h.dof);
+    if (!given) p.prescribed.push_back({h.set, h.dof, 0.0});
+  }
   p.validate();
   return p;
 }

@@ -19,6 +19,12 @@ void Problem::clamp(const std::string &set) {
   for (int k = 0; k < 6; ++k) prescribed.push_back({set, k, 0.0});
 }
 
+const SupportSpring *Problem::spring_on(const std::string &set, int dof) const {
+  for (const SupportSpring &s : springs)
+    if (s.set == set && s.dof == dof) return &s;
+  return nullptr;
+}
+
 static std::string num(double v) {
   std::ostringstream s;
   s << v;
@@ -38,6 +44,18 @@ void Problem::validate() const {
       throw Error("tie " + t.master + " " + t.slave + ": node sets differ in size (" + std::to_string(a.size()) + " vs " +
                   std::to_string(b.size()) + ")");
     if (t.dofs.empty()) throw Error("tie " + t.master + " " + t.slave + ": no dof given (allowed: ux uy uz rx ry rz)");
+  }
+  for (auto &s : springs) {
+    mesh.node_set(s.set);
+    if (!(s.k > 0) || !std::isfinite(s.k))
+      throw Error("spring " + s.set + " " + dof_name(s.dof) + ": stiffness " + num(s.k) + " is not allowed: must be > 0 and finite");
+    if (!std::isfinite(s.anchor)) throw Error("spring " + s.set + " " + dof_name(s.dof) + ": anchor must be finite");
+    for (auto &p : prescribed)
+      if (p.set == s.set && p.dof == s.dof)
+        throw Error("spring " + s.set + " " + dof_name(s.dof) + ": that dof is also fixed (a dof is either prescribed or on a spring)");
+    for (auto &o : springs)
+      if (&o != &s && o.set == s.set && o.dof == s.dof)
+        throw Error("spring " + s.set + " " + dof_name(s.dof) + ": given twice");
   }
   for (auto &l : loads) mesh.node_set(l.set);
   for (auto &s : surface_loads) mesh.element_set(s.set);

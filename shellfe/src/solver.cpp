@@ -130,6 +130,24 @@ void Solver::setup_constraints() {
         master_[sd] = md;
       }
   }
+  // rigid support springs: the set moves as one body in the spring's dof (its nodes follow the set's first node)
+  for (const SupportSpring &sp : problem_.springs) {
+    if (!sp.rigid) continue;
+    const auto &ids = m.node_set(sp.set);
+    int md = 6 * ids[0] + sp.dof;
+    while (kind_[md] == 2) md = master_[md];
+    for (size_t k = 1; k < ids.size(); ++k) {
+      const int sd = 6 * ids[k] + sp.dof;
+      int root = sd;
+      while (kind_[root] == 2) root = master_[root];
+      if (root == md) continue;  // already moves with the first node (e.g. through a tie)
+      if (kind_[sd] != 0)
+        throw Error("spring " + sp.set + " " + dof_name(sp.dof) + " rigid: node " + std::to_string(ids[k]) +
+                    " is already prescribed or tied to another node in that dof");
+      kind_[sd] = 2;
+      master_[sd] = md;
+    }
+  }
   for (int d = 0; d < ndof_; ++d)
     if (kind_[d] == 2) {
       // resolve a master that became a slave later
@@ -138,6 +156,38 @@ void Solver::setup_constraints() {
       master_[d] = md;
       slaves_of_[md].push_back(d);
     }
+  support_k_.assign(ndof_, 0.0);
+  support_a_.assign(ndof_, 0.0);
+  for (const SupportSpring &sp : problem_.springs) {
+    const auto &ids = m.node_set(sp.set);
+    for (size_t k = 0; k < (sp.rigid ? 1 : ids.size()); ++k) {
+      int d = 6 * ids[k] + sp.dof;
+      if (sp.rigid)
+        while (kind_[d] == 2) d = master_[d];
+      if (kind_[d] != 0)
+        throw Error("spring " + sp.set + " " + dof_name(sp.dof) + ": node " + std::to_string(ids[k]) +
+                    " is prescribed or tied in that dof (a spring needs a free dof)");
+      support_k_[d] += sp.k;
+      support_a_[d] = sp.anchor;
+    }
+  }
+}
+
+void Solver::set_spring_anchor(const std::string &set, int dof, double value) {
+  const SupportSpring *sp = problem_.spring_on(set, dof);
+  if (!sp) throw Error("set_spring_anchor: node set '" + set + "' has no support spring in " + dof_name(dof));
+  if (!std::isfinite(value)) throw Error("set_spring_anchor: anchor must be finite");
+  const auto &ids = problem_.mesh.node_set(set);
+  for (size_t k = 0; k < (sp->rigid ? 1 : ids.size()); ++k) {
+    int d = 6 * ids[k] + dof;
+    if (sp->rigid)
+      while (kind_[d] == 2) d = master_[d];
+    support_a_[d] = value;
+  }
+}
+
+double Solver::support_force(int d) const {
+  return support_k_.empty() || support_k_[d] == 0 ? 0.0 : support_k_[d] * (dof_value(d) - support_a_[d]);
 }
 
 void Solver::setup_loads() {
@@ -358,6 +408,7 @@ void Solver::internal(std::vector<double> &f, bool matrix, double c_stiff, doubl
   if (!spring_k_.empty())  // interface springs, on the replicated vector (same on every rank)
     for (int n = 0; n < N_; ++n)
       for (int c = 0; c < 3; ++c) f[6 * n + c] += spring_k_[6 * n + c] * (u_[n](c) - spring_u0_[6 * n + c]);
+  for (int d = 0; d < ndof_; ++d) f[d] += support_force(d);  // support springs (replicated, as the above)
   if (assemble) {
     auto finish = [&]() -> PetscErrorCode {
       PetscFunctionBeginUser;
@@ -387,6 +438,12 @@ void Solver::internal(std::vector<double> &f, bool matrix, double c_stiff, doubl
           const PetscInt row = kind_[d] == 2 ? master_[d] : d, col = d;
           const PetscScalar v = c_stiff * spring_k_[d];
           PetscCall(MatSetValues(A_, 1, &row, 1, &col, &v, ADD_VALUES));
+        }
+      for (int d = 6 * node_begin_; d < 6 * node_end_; ++d)
+        if (support_k_[d] != 0) {  // on free dofs only (setup_constraints)
+          const PetscInt row = d;
+          const PetscScalar v = c_stiff * support_k_[d];
+          PetscCall(MatSetValues(A_, 1, &row, 1, &row, &v, ADD_VALUES));
         }
       PetscCall(MatAssemblyBegin(A_, MAT_FINAL_ASSEMBLY));
       PetscCall(MatAssemblyEnd(A_, MAT_FINAL_ASSEMBLY));
@@ -521,7 +578,9 @@ SolveInfo Solver::newton(const std::vector<double> &fe, const std::vector<double
         rr[d] *= row_scale_ * ck;
       }
     }
-    const double ref = std::max({norm2(fe), norm2(fint), norm2(inertia), 1e-300});
+    // the residual is relative to the forces present; with (almost) none (an unloaded start), relative to the force
+    // of a displacement of 1e-12 of the structure's size, so that round-off does not read as "not converged"
+    const double ref = std::max({norm2(fe), norm2(fint), norm2(inertia), 1e-12 * row_scale_ * scale_u, 1e-300});
     info.residual = std::sqrt(rn2) / ref;
     if (verbose_ && rank_ == 0)
       std::printf("shellfe:   newton %d  relative residual %.3e  constraint gap %.3e\n", it, info.residual, gap);
@@ -532,7 +591,7 @@ SolveInfo Solver::newton(const std::vector<double> &fe, const std::vector<double
     if (converged) {
       // reactions: f_int + inertia - f_ext at the end of the step
       for (int d = 0; d < ndof_; ++d)
-        reaction_full_[d] = fint[d] + (dyn ? mass_[d] * a1[d] : 0.0) - fe[d];
+        reaction_full_[d] = fint[d] - support_force(d) + (dyn ? mass_[d] * a1[d] : 0.0) - fe[d];
       if (dyn) a_ = a1;
       info.iterations += it;
       return info;
@@ -767,7 +826,7 @@ double Solver::kinetic_energy() const {
 // ---- restart ----
 // Layout: {format, N, ndof}, then each array as {length, values...} in the order of the sections below.
 namespace {
-constexpr double kStateFormat = 1;
+constexpr double kStateFormat = 2;  // 2: support spring anchors added
 
 void put(std::vector<double> &out, const std::vector<double> &v) {
   out.push_back(static_cast<double>(v.size()));
@@ -810,6 +869,7 @@ std::vector<double> Solver::save_state() const {
   put(out, fext_applied_);
   put(out, spring_k_);
   put(out, spring_u0_);
+  put(out, support_a_);
   put(out, {time_, dyn_started_ ? 1.0 : 0.0, lambda_});
   return out;
 }
@@ -832,6 +892,7 @@ void Solver::restore_state(const std::vector<double> &in) {
   const std::vector<double> pabs = take(in, pos, nd, 0, "prescribed-value flags");
   std::vector<double> fp = take(in, pos, nd, 0, "partner forces"), fa = take(in, pos, nd, 0, "applied forces");
   std::vector<double> sk = take(in, pos, -1, nd, "interface springs"), su = take(in, pos, -1, nd, "spring anchors");
+  std::vector<double> sa = take(in, pos, nd, 0, "support spring anchors");
   const std::vector<double> sc = take(in, pos, 3, 0, "time and flags");
   if (pos != in.size()) throw Error("restore_state: " + std::to_string(in.size() - pos) + " values left over in the saved solver state");
   for (int n = 0; n < N_; ++n) {
@@ -851,6 +912,7 @@ void Solver::restore_state(const std::vector<double> &in) {
   fext_applied_ = std::move(fa);
   spring_k_ = std::move(sk);
   spring_u0_ = std::move(su);
+  support_a_ = std::move(sa);
   time_ = sc[0];
   dyn_started_ = sc[1] != 0;
   lambda_ = sc[2];

@@ -33,6 +33,8 @@ if(TARGET shellfe_lib)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_hload_shell.py 1000 0.003 2 LABELS coupling)
   dspile_add_run_test(NAME coupling_hload_ranks
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_hload_ranks.py 800 0.002 LABELS coupling)
+  dspile_add_run_test(NAME coupling_hload_effects
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_hload_effects.py 800 0.002 LABELS coupling)
   dspile_add_run_test(NAME coupling_interval_convergence
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_interval_convergence.py LABELS coupling)
 endif()

@@ -21,13 +21,12 @@ A case that does not end within 120 s is a failure (a hang), not a timing assert
 """
 import os
 import shlex
-import subprocess
 import sys
 import tempfile
-import time
 
-LMP = os.environ['DSPILE_LMP']
-MPIEXEC = shlex.split(os.environ.get('DSPILE_MPIEXEC', 'mpirun --oversubscribe'))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
+from dspile_checks import LMP, MPIEXEC, check, exit_code, failures, run as run_guarded  # noqa: E402
+
 MOCK = sys.argv[1]
 PLATE = '--plate base 0.002 0.002 -0.0005 0.016 0 0 0 0.016 0 4 4 0.001 1'
 GUARD = 120.0  # [s] a run that does not end by then hangs
@@ -80,13 +79,7 @@ def write_input(d, name, partner, extra='', timeout=30, steps=2500, stl='base.st
 
 
 def run(cmd, cwd, env=None):
-    t0 = time.time()
-    try:
-        r = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, errors='replace', timeout=GUARD, env=env)
-        return r.returncode, r.stdout + r.stderr, time.time() - t0
-    except subprocess.TimeoutExpired as e:
-        out = (e.stdout or b'').decode(errors='replace') if isinstance(e.stdout, bytes) else (e.stdout or '')
-        return None, out, time.time() - t0
+    return run_guarded(cmd, cwd, GUARD, env)
 
 
 def thermo_lines(text):
@@ -108,15 +101,6 @@ def spawn_cmd(d, inp, np=2):
 
 def spawn_partner(args):
     return f'partner spawn {MOCK} args "{args}"'
-
-
-failures = []
-
-
-def check(name, cond, detail=''):
-    print(('ok   ' if cond else 'FAIL ') + name + ('' if cond else ': ' + detail))
-    if not cond:
-        failures.append(name)
 
 
 def case_spawn_vs_mpmd(d):
@@ -279,4 +263,4 @@ with tempfile.TemporaryDirectory(dir=os.getcwd()) as d:
     case_nan(d)
 
 print(f'{len(failures)} failed' if failures else 'all passed')
-sys.exit(1 if failures else 0)
+sys.exit(exit_code())

@@ -13,28 +13,17 @@ usage: run_hload_ranks.py [N (800)] [d_end m (0.002)]   (lmp, shellfe, mpiexec, 
 """
 import math
 import os
-import shlex
-import subprocess
 import sys
 import tempfile
-import time
 
-LMP = os.environ['DSPILE_LMP']
-SHELLFE = os.environ['DSPILE_SHELLFE']
-SRC = os.environ['DSPILE_SOURCE_DIR']
-MPIEXEC = shlex.split(os.environ.get('DSPILE_MPIEXEC', 'mpirun --oversubscribe'))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
+from dspile_checks import LMP, SHELLFE, SRC, MPIEXEC, check, exit_code, failures, run as run_guarded  # noqa: E402
+
 N = sys.argv[1] if len(sys.argv) > 1 else '800'
 D_END = sys.argv[2] if len(sys.argv) > 2 else '0.002'
 SEEDS = {'A': 32452843, 'B': 49979687, 'C': 67867967, 'D': 15485863, 'E': 86028121}   # primes > 10000 (LIGGGHTS)
 T_995 = {4: 4.604}   # Student t, 0.995 quantile, by degrees of freedom
 GUARD = 600.0
-failures = []
-
-
-def check(name, cond, detail=''):
-    print(('ok   ' if cond else 'FAIL ') + name + ('' if cond else ': ' + detail))
-    if not cond:
-        failures.append(name)
 
 
 def run(tag, seed, ranks, top):
@@ -44,13 +33,8 @@ def run(tag, seed, ranks, top):
                      '-screen', '/dev/null', '-var', 'inputs', os.path.join(SRC, 'inputs'), '-var', 'out', out,
                      '-var', 'N', N, '-var', 'psd', 'toyoura_psd_x36', '-var', 'seed', str(seed),
                      '-var', 'd_end', D_END, '-var', 'n_out', '20', '-var', 'n_vtk', '1', '-var', 'shellfe', SHELLFE]
-    t0 = time.time()
-    try:
-        r = subprocess.run(cmd, cwd=out, capture_output=True, text=True, errors='replace', timeout=GUARD)
-        rc, text = r.returncode, r.stdout + r.stderr
-    except subprocess.TimeoutExpired:
-        rc, text = None, 'timeout'
-    print(f'     {tag}: seed {seed}, {ranks} rank(s): {time.time() - t0:.1f} s')
+    rc, text, seconds = run_guarded(cmd, out, GUARD)
+    print(f'     {tag}: seed {seed}, {ranks} rank(s): {seconds:.1f} s')
     check(f'{tag} ends cleanly', rc == 0, text[-2000:] + open(os.path.join(out, 'log.lammps')).read()[-2000:]
           if os.path.exists(os.path.join(out, 'log.lammps')) else text[-2000:])
     if rc != 0:
@@ -87,7 +71,7 @@ def main():
     check('1 DEM rank within the 99 % prediction interval of the 2-rank seeds', d <= limit,
           f'{d:.3f} N > {limit:.3f} N')
     print('PASS' if not failures else 'FAILED: ' + '; '.join(failures))
-    return 1 if failures else 0
+    return exit_code()
 
 
 if __name__ == '__main__':

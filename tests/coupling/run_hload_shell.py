@@ -24,16 +24,12 @@ usage: run_hload_shell.py [N d_end_m DEM_ranks]   (lmp, shellfe, mpiexec, source
 import math
 import os
 import re
-import shlex
-import subprocess
 import sys
 import tempfile
-import time
 
-LMP = os.environ['DSPILE_LMP']
-SHELLFE = os.environ['DSPILE_SHELLFE']
-SRC = os.environ['DSPILE_SOURCE_DIR']
-MPIEXEC = shlex.split(os.environ.get('DSPILE_MPIEXEC', 'mpirun --oversubscribe'))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
+from dspile_checks import LMP, SHELLFE, SRC, MPIEXEC, check, exit_code, failures, run as run_guarded  # noqa: E402
+
 N = sys.argv[1] if len(sys.argv) > 1 else '1000'
 D_END = float(sys.argv[2]) if len(sys.argv) > 2 else 0.003  # m
 NP = sys.argv[3] if len(sys.argv) > 3 else '2'
@@ -42,14 +38,6 @@ H_SAND = 0.16                                                 # m, in.hload H: t
 ROWS = 30                                                     # output rows and plate snapshots
 TOL_BALANCE = 0.01                                            # of the sand's force on one plate (measured 0.4 %)
 GUARD = 600.0  # [s] a run that does not end by then hangs
-
-failures = []
-
-
-def check(name, cond, detail=''):
-    print(('ok   ' if cond else 'FAIL ') + name + ('' if cond else ': ' + detail))
-    if not cond:
-        failures.append(name)
 
 
 def csv_rows(path):
@@ -75,13 +63,8 @@ def main():
                      '-var', 'inputs', os.path.join(SRC, 'inputs'), '-var', 'out', out, '-var', 'plates', 'shell',
                      '-var', 'N', N, '-var', 'psd', 'toyoura_psd_x36', '-var', 'd_end', repr(D_END),
                      '-var', 'n_out', str(ROWS), '-var', 'n_vtk', str(ROWS), '-var', 'shellfe', SHELLFE]
-    t0 = time.time()
-    try:
-        r = subprocess.run(cmd, cwd=out, capture_output=True, text=True, errors='replace', timeout=GUARD)
-        rc, text = r.returncode, r.stdout + r.stderr
-    except subprocess.TimeoutExpired:
-        rc, text = None, 'timeout'
-    print(f'     run: {time.time() - t0:.1f} s, output in {out}')
+    rc, text, seconds = run_guarded(cmd, out, GUARD)
+    print(f'     run: {seconds:.1f} s, output in {out}')
     check('coupled run ends cleanly', rc == 0, text[-3000:])
     if rc != 0:
         return 1
@@ -177,7 +160,7 @@ def main():
     else:
         print(f'     not checked: the vertical motion next to the plates is not above its scatter at {D_END * 1e3:g} mm')
     print('PASS' if not failures else 'FAILED: ' + ', '.join(failures))
-    return 1 if failures else 0
+    return exit_code()
 
 
 if __name__ == '__main__':

@@ -16,28 +16,16 @@ usage: run_interval_convergence.py   (lmp, shellfe, mpiexec, sources from the DS
 """
 import math
 import os
-import shlex
-import subprocess
 import sys
 import tempfile
-import time
 
-LMP = os.environ['DSPILE_LMP']
-SHELLFE = os.environ['DSPILE_SHELLFE']
-SRC = os.environ['DSPILE_SOURCE_DIR']
-MPIEXEC = shlex.split(os.environ.get('DSPILE_MPIEXEC', 'mpirun --oversubscribe'))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
+from dspile_checks import LMP, SHELLFE, SRC, MPIEXEC, check, exit_code, failures, run as run_guarded  # noqa: E402
+
 INPUT = os.path.join(SRC, 'tests', 'coupling', 'in.interval_convergence')
 EVERY = [200, 100, 50, 25, 5]   # DEM steps per exchange; the last one is the reference
 HLOAD_EVERY = 50                # hload_plates_shell.in couple_every
 GUARD = 600.0                   # [s] a run that does not end by then hangs
-
-failures = []
-
-
-def check(name, cond, detail=''):
-    print(('ok   ' if cond else 'FAIL ') + name + ('' if cond else ': ' + detail))
-    if not cond:
-        failures.append(name)
 
 
 def run(every, top):
@@ -45,13 +33,8 @@ def run(every, top):
     os.makedirs(out)
     cmd = MPIEXEC + ['-np', '1', LMP, '-in', INPUT, '-log', os.path.join(out, 'log.lammps'), '-screen', '/dev/null',
                      '-var', 'every', str(every), '-var', 'shellfe', SHELLFE, '-var', 'out', out]
-    t0 = time.time()
-    try:
-        r = subprocess.run(cmd, cwd=out, capture_output=True, text=True, errors='replace', timeout=GUARD)
-        rc, text = r.returncode, r.stdout + r.stderr
-    except subprocess.TimeoutExpired:
-        rc, text = None, 'timeout'
-    print(f'     every {every}: {time.time() - t0:.1f} s')
+    rc, text, seconds = run_guarded(cmd, out, GUARD)
+    print(f'     every {every}: {seconds:.1f} s')
     check(f'every {every}: run ends cleanly', rc == 0, text[-2000:])
     if rc != 0:
         return None
@@ -86,7 +69,7 @@ def main():
     check('observed order >= 0.5', order >= 0.5, f'{order:.2f}')
     check(f'e({HLOAD_EVERY}) < 5 % of the load', err[HLOAD_EVERY] < 0.05, f'{err[HLOAD_EVERY]:.3e}')
     print('PASS' if not failures else 'FAILED: ' + '; '.join(failures))
-    return 1 if failures else 0
+    return exit_code()
 
 
 if __name__ == '__main__':

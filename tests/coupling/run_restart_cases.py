@@ -28,15 +28,12 @@ DSPILE_MPIEXEC). A run that does not end within 180 s is a failure (a hang).
 """
 import math
 import os
-import shlex
-import subprocess
 import sys
 import tempfile
-import time
 
-LMP = os.environ['DSPILE_LMP']
-SHELLFE = os.environ.get('DSPILE_SHELLFE')
-MPIEXEC = shlex.split(os.environ.get('DSPILE_MPIEXEC', 'mpirun --oversubscribe'))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
+from dspile_checks import LMP, SHELLFE, MPIEXEC, check, exit_code, failures, run as run_guarded  # noqa: E402
+
 MOCK = sys.argv[1]
 GUARD = 180.0
 N = 3000
@@ -100,14 +97,6 @@ partner motion extrapolate
 """
 MOCK_PLATE = '--k 1e4 --plate base 0 0 -0.0005 0.02 0 0 0 0.02 0 5 5 0.001 1'
 
-failures = []
-
-
-def check(name, cond, detail=''):
-    print(('ok   ' if cond else 'FAIL ') + name + ('' if cond else ': ' + detail))
-    if not cond:
-        failures.append(name)
-
 
 def write_base_stl(path):
     # The fixed plate of the stock case: the mock's contact face (z = 0), the same 50 triangles.
@@ -138,13 +127,7 @@ def couple_line(partner, record):
 
 
 def run(cmd, cwd):
-    t0 = time.time()
-    try:
-        r = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, errors='replace', timeout=GUARD)
-        return r.returncode, r.stdout + r.stderr, time.time() - t0
-    except subprocess.TimeoutExpired as e:
-        out = e.stdout.decode(errors='replace') if isinstance(e.stdout, bytes) else (e.stdout or '')
-        return None, out, time.time() - t0
+    return run_guarded(cmd, cwd, GUARD)
 
 
 def thermo_rows(text):
@@ -248,7 +231,7 @@ def main():
             check(f'{partner}: restarted vs single within {RATIO:g} x stock LIGGGHTS ({ref:.3e} of the weight)',
                   got <= RATIO * ref, f'{got:.3e}')
     print('PASS' if not failures else 'FAILED: ' + ', '.join(failures))
-    return 1 if failures else 0
+    return exit_code()
 
 
 if __name__ == '__main__':

@@ -25,19 +25,13 @@ identical thermo output; head and base reactions balance (no other load on the p
 usage: run_shellfe_partner_cases.py   (lmp, shellfe and mpiexec from DSPILE_LMP / DSPILE_SHELLFE / DSPILE_MPIEXEC)
 A run that does not end within 120 s is a failure (a hang), not a timing assertion.
 """
-import base64
 import os
-import shlex
-import struct
-import subprocess
 import sys
 import tempfile
-import time
-import zlib
 
-LMP = os.environ['DSPILE_LMP']
-SHELLFE = os.environ['DSPILE_SHELLFE']
-MPIEXEC = shlex.split(os.environ.get('DSPILE_MPIEXEC', 'mpirun --oversubscribe'))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
+from dspile_checks import LMP, SHELLFE, MPIEXEC, check, exit_code, failures, run as run_guarded, vtk_array  # noqa: E402
+
 GUARD = 120.0  # [s]
 
 V_HEAD = 0.05      # [m/s]
@@ -87,23 +81,9 @@ thermo {thermo}
 run {steps}
 """
 
-failures = []
-
-
-def check(name, cond, detail=''):
-    print(('ok   ' if cond else 'FAIL ') + name + ('' if cond else ': ' + detail))
-    if not cond:
-        failures.append(name)
-
 
 def run(cmd, cwd):
-    t0 = time.time()
-    try:
-        r = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, errors='replace', timeout=GUARD)
-        return r.returncode, r.stdout + r.stderr, time.time() - t0
-    except subprocess.TimeoutExpired as e:
-        out = e.stdout.decode(errors='replace') if isinstance(e.stdout, bytes) else (e.stdout or '')
-        return None, out, time.time() - t0
+    return run_guarded(cmd, cwd, GUARD)
 
 
 def thermo_lines(text):
@@ -125,27 +105,7 @@ def reactions_csv(path):
 
 
 def vtu_displacements(path):
-    """Point array 'displacement' of a VTK XML file written in binary mode (UInt32 header, zlib or raw)."""
-    text = open(path).read()
-    zlib_ = 'vtkZLibDataCompressor' in text
-    i = text.index('Name="displacement"')
-    data = text[text.index('>', i) + 1:text.index('</DataArray>', i)].strip()
-    if not zlib_:
-        raw = base64.b64decode(data)
-        n = struct.unpack('<I', raw[:4])[0]
-        payload = raw[4:4 + n]
-    else:
-        first = base64.b64decode(data[:8])
-        nblocks = struct.unpack('<I', first[:4])[0]
-        hlen = 4 * (3 + nblocks)
-        hchars = 4 * ((hlen + 2) // 3)
-        header = struct.unpack(f'<{3 + nblocks}I', base64.b64decode(data[:hchars])[:hlen])
-        comp = base64.b64decode(data[hchars:])
-        payload, pos = b'', 0
-        for size in header[3:]:
-            payload += zlib.decompress(comp[pos:pos + size])
-            pos += size
-    return struct.unpack(f'<{len(payload) // 8}d', payload)
+    return vtk_array(path, 'displacement')
 
 
 def coupled(d, name, np, mpmd):
@@ -241,7 +201,7 @@ def main():
     check('-partner run without a DEM side: clear error', rc not in (0, None) and 'not started by a DEM' in out,
           out[-800:])
     print('PASS' if not failures else 'FAILED: ' + ', '.join(failures))
-    return 1 if failures else 0
+    return exit_code()
 
 
 if __name__ == '__main__':

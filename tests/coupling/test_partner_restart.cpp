@@ -16,6 +16,7 @@
 #include "dem_client.h"
 #include "inprocess_transport.h"
 #include "mock_partner.h"
+#include "sheet_pile_problem.h"
 #include "shellfe_partner.h"
 #include "structure_server.h"
 
@@ -24,30 +25,11 @@ using shellfe::ShellfePartner;
 
 namespace {
 
-class PetscEnvironment : public ::testing::Environment {
- public:
-  void SetUp() override { ASSERT_EQ(PetscInitializeNoArguments(), 0); }
-  void TearDown() override { PetscFinalize(); }
-};
-auto *const petsc_env = ::testing::AddGlobalTestEnvironment(new PetscEnvironment);
+auto *const petsc_env = ::testing::AddGlobalTestEnvironment(new dspile_test::PetscEnvironment);
 
-// A sheet pile (60 x 160 mm, aluminium 0.5 mm), base clamped, head pushed in X at 0.05 m/s.
+// The sheet pile of sheet_pile_problem.h, nonlinear, its head pushed in X at 0.05 m/s by the partner.
 shellfe::Problem pile(bool dynamic) {
-  shellfe::Problem p;
-  p.section = {7e10, 0.3, 5e-4};
-  p.density = 2700;
-  shellfe::PlateSpec s;
-  s.name = "pile";
-  s.origin = Eigen::Vector3d(0.03, 0, 0);
-  s.axis_u = Eigen::Vector3d::UnitY();
-  s.axis_v = Eigen::Vector3d::UnitZ();
-  s.length_u = 0.06;
-  s.length_v = 0.16;
-  s.nu = 3;
-  s.nv = 6;
-  shellfe::add_plate(p.mesh, s);
-  p.clamp("pile.v0");
-  p.prescribed.push_back({"pile.v1", shellfe::UX, 0.0});
+  shellfe::Problem p = dspile_test::sheet_pile_problem(3, 6);
   p.analysis.nonlinear = true;
   p.analysis.dynamic = dynamic;
   if (dynamic) p.analysis.dt = p.analysis.end_time = 2e-4;  // validated only; the partner steps by the DEM interval

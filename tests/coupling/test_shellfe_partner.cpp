@@ -19,6 +19,7 @@
 #include "lammps.h"
 #include "lammps_session.h"
 #include "modify.h"
+#include "sheet_pile_problem.h"
 #include "shellfe_partner.h"
 #include "tri_mesh.h"
 
@@ -28,32 +29,10 @@ using dspile_test::ShellfePartner;
 
 namespace {
 
-class PetscEnvironment : public ::testing::Environment {
- public:
-  void SetUp() override { ASSERT_EQ(PetscInitializeNoArguments(), 0); }
-  void TearDown() override { PetscFinalize(); }
-};
-auto *const petsc_env = ::testing::AddGlobalTestEnvironment(new PetscEnvironment);
+auto *const petsc_env = ::testing::AddGlobalTestEnvironment(new dspile_test::PetscEnvironment);
 
-// One sheet pile of the paper's specimen size (60 mm wide, 160 mm high, aluminium 0.5 mm; REFERENCE.md section 1),
-// mid-surface at x = 30 mm, normal +X, sand on the -X side; base clamped, head driven in X.
-shellfe::Problem pile_problem() {
-  shellfe::Problem p;
-  p.section = {7e10, 0.3, 5e-4};
-  shellfe::PlateSpec s;
-  s.name = "pile";
-  s.origin = Eigen::Vector3d(0.03, 0, 0);
-  s.axis_u = Eigen::Vector3d::UnitY();
-  s.axis_v = Eigen::Vector3d::UnitZ();
-  s.length_u = 0.06;
-  s.length_v = 0.16;
-  s.nu = 4;
-  s.nv = 8;
-  shellfe::add_plate(p.mesh, s);
-  p.clamp("pile.v0");
-  p.prescribed.push_back({"pile.v1", shellfe::UX, 0.0});
-  return p;
-}
+// One sheet pile, sand on its -X side (sheet_pile_problem.h).
+shellfe::Problem pile_problem() { return dspile_test::sheet_pile_problem(4, 8); }
 
 // A clamped square aluminium plate, 20 x 20 mm, 0.1 mm thick (centre stiffness a few N/m), under a layer of 64
 // grains with contacts of 1e4 N/m: the contacts are ~1e3 times stiffer than the plate.

@@ -10,6 +10,7 @@ function(shellfe_add_gtest)
   endif()
   add_executable(${T_NAME} ${T_SOURCES} ${PROJECT_SOURCE_DIR}/tests/support/mpi_gtest_main.cpp)
   target_link_libraries(${T_NAME} PRIVATE shellfe_lib GTest::gtest)
+  target_include_directories(${T_NAME} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)  # header-only helpers
   add_test(NAME ${T_NAME} COMMAND ${DSPILE_MPIEXEC} -np ${T_NP} $<TARGET_FILE:${T_NAME}>
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(${T_NAME} PROPERTIES ENVIRONMENT "${DSPILE_TEST_ENV}" LABELS "unit;shellfe")
@@ -31,6 +32,7 @@ dspile_add_run_test(NAME shellfe_bad_input
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/support/expect_error.py
           ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.table -- $<TARGET_FILE:shellfe> {input} LABELS shellfe)
 shellfe_add_gtest(NAME shellfe_api SOURCES test_api.cpp)
+shellfe_add_gtest(NAME shellfe_support_springs SOURCES test_support_springs.cpp)
 dspile_add_run_test(NAME shellfe_bad_input_np2
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/support/expect_error.py
           ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_parallel.table -- ${DSPILE_MPIEXEC} -np 2 $<TARGET_FILE:shellfe> {input}

@@ -8,16 +8,13 @@
 #include <functional>
 #include <map>
 
+#include "petsc_environment.h"
 #include "shellfe/problem.h"
 #include "shellfe/solver.h"
 
 namespace shelltest {
 
-class PetscEnvironment : public ::testing::Environment {
- public:
-  void SetUp() override { ASSERT_EQ(PetscInitializeNoArguments(), 0); }
-  void TearDown() override { PetscFinalize(); }
-};
+using PetscEnvironment = dspile_test::PetscEnvironment;
 
 // Builds a structured mesh of a mapped patch: node (i, j) at map(i / nu, j / nv), i.e. s, t in [0, 1].
 // Nodes closer than tol to an existing one are merged (so patches can be glued). Returns the node ids grid.

@@ -51,6 +51,22 @@ struct SurfaceLoad {
   Eigen::Vector3d q = Eigen::Vector3d::Zero();
 };
 
+// Support spring: a spring of stiffness k [N/m, or N m/rad for rotations] between the nodes of a set and a
+// support at `anchor`, in one dof. Without `rigid` every node of the set has its own spring; with `rigid` the set
+// moves as one body in that dof (its nodes tied to the set's first node, like a loading beam clamped to a plate's
+// head) and one spring of stiffness k holds that body. The spring is a support: its force k (anchor - u) is what
+// reaction() reports for the set, as for a prescribed dof. Rotations: the spring acts on the component of the node's
+// rotation vector (small rotations about that axis). The anchor can be moved between solves
+// (Solver::set_spring_anchor; the partner's `head` does that when its dof carries a spring: an actuator behind a
+// compliant loading frame).
+struct SupportSpring {
+  std::string set;
+  int dof = UX;
+  double k = 0;
+  bool rigid = false;
+  double anchor = 0;
+};
+
 struct Analysis {
   bool nonlinear = false;
   bool dynamic = false;
@@ -96,12 +112,15 @@ struct Problem {
   double density = 0;  // mass per unit volume (dynamic runs)
   std::vector<Prescribed> prescribed;
   std::vector<Tie> ties;
+  std::vector<SupportSpring> springs;
   std::vector<NodalLoad> loads;
   std::vector<SurfaceLoad> surface_loads;
   Analysis analysis;
   OutputSpec output;
   PartnerSpec partner;
 
+  // The support spring on (set, dof), or nullptr.
+  const SupportSpring *spring_on(const std::string &set, int dof) const;
   // Convenience: all six dofs of a node set fixed at zero.
   void clamp(const std::string &set);
   // Throws Error with a clear message on bad data (non-positive thickness/E, nu out of range, unknown sets, ...).

@@ -57,6 +57,9 @@ class Solver {
   // translational direction a stiffness k and an anchor displacement u0 add the force k (u - u0) to the internal
   // force and k to the tangent. Empty vectors remove them. Sizes 3 per node.
   void set_interface_springs(const std::vector<double> &k, const std::vector<double> &u0);
+  // Moves the support of the problem's spring on (set, dof) to `value` (absolute, applied at the next solve; a
+  // rotation in rad). Throws Error if the problem has no such spring.
+  void set_spring_anchor(const std::string &set, int dof, double value);
   // Scales the problem's own loads and prescribed values (not the partner forces); default 1.
   void set_load_factor(double lambda);
 
@@ -105,6 +108,7 @@ class Solver {
   void setup_loads();
   void setup_petsc();
   double dof_value(int d) const;
+  double support_force(int d) const;  // support spring force k (u - anchor) on dof d (0 without a spring)
   void internal(std::vector<double> &f, bool matrix, double c_stiff, double c_mass);
   SolveInfo newton(const std::vector<double> &fe, const std::vector<double> &pv, const Dynamic *dyn);
   // Static load step from (fe0, pv0) to (fe1, pv1); on Newton failure retried as two halves, `depth` times.
@@ -135,6 +139,7 @@ class Solver {
   // loads
   std::vector<double> load_base_, partner_, fext_applied_;
   std::vector<double> spring_k_, spring_u0_;  // interface springs, 6 per node (rotations unused)
+  std::vector<double> support_k_, support_a_;  // support springs (problem.springs) on their free dofs, anchors
   double lambda_ = 1;
   // dynamics
   std::vector<double> mass_, v_, a_, fint_prev_, fext_prev_;

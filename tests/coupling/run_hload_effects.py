@@ -1,0 +1,108 @@
+#!/usr/bin/env python3
+"""The FE-side candidate effects of the closure tool in the coupled horizontal loading test (inputs/in.hload with
+shellfe plates; inputs/effects/hload_declare.in, include/hload_plates_shell.in).
+
+frame_compliance (eff_frame = c mm/N): the actuator travels v t; the head, pushed through the frame's spring, must
+lag it by exactly the spring's stretch c F, F the load the run reports (statics of a spring in series: no
+modelling freedom). Checked on the last plate snapshot: every node of both heads at ux = d - c F (the heads move
+as one in X) to 1e-4 of the lag.
+head_fixity (eff_head_rot = s rad/(N m)): the shellfe input must hold the heads' rotation about Y by springs of
+1/s instead of the rigid clamp, and the heads must then rotate as one about Y, by more than a tenth of d/L (a rigid
+clamp keeps ry = 0; s = 5 is about as compliant as the plate itself, EI/L = 0.22 N m/rad, so the head turns by a
+good part of a free head's 1.5 d/L).
+Bad input: a negative eff_frame, and an FE-side effect with rigid plates, stop the run at once with an ERROR
+naming the variable and what is allowed.
+
+usage: run_hload_effects.py [N (800)] [d_end m (0.002)]   (lmp, shellfe, mpiexec, sources from DSPILE_*)
+"""
+import os
+import re
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
+from dspile_checks import LMP, SHELLFE, SRC, MPIEXEC, check, exit_code, failures, run as run_guarded, vtk_array  # noqa: E402
+
+N = sys.argv[1] if len(sys.argv) > 1 else '800'
+D_END = sys.argv[2] if len(sys.argv) > 2 else '0.002'
+C_FRAME = 0.03      # mm/N
+S_HEAD = 5.0        # rad/(N m)
+GUARD = 600.0
+
+
+def hload(tag, top, *extra):
+    out = os.path.join(top, tag)
+    os.makedirs(out)
+    cmd = MPIEXEC + ['-np', '1', LMP, '-in', os.path.join(SRC, 'inputs', 'in.hload'), '-log', 'log.lammps',
+                     '-var', 'inputs', os.path.join(SRC, 'inputs'), '-var', 'out', out,
+                     '-var', 'N', N, '-var', 'psd', 'toyoura_psd_x36', '-var', 'd_end', D_END,
+                     '-var', 'n_out', '20', '-var', 'n_vtk', '1', '-var', 'shellfe', SHELLFE] + list(extra)
+    rc, text, seconds = run_guarded(cmd, out, GUARD)
+    print(f'     {tag}: {seconds:.1f} s')
+    return out, rc, text
+
+
+def last_vtu(out):
+    files = sorted(f for f in os.listdir(out) if re.fullmatch(r'plates_\d+\.vtu', f))
+    return os.path.join(out, files[-1])
+
+
+def main():
+    top = tempfile.mkdtemp(prefix='hload_effects_')
+    out, rc, text = hload('frame_head', top, '-var', 'eff_frame', repr(C_FRAME), '-var', 'eff_head_rot', repr(S_HEAD))
+    check('run with eff_frame and eff_head_rot ends cleanly', rc == 0, text[-3000:])
+    if rc != 0:
+        return exit_code()
+    plates_in = open(os.path.join(out, 'plates.in')).read()
+    k_frame = re.findall(r'^spring plate_left\.u1 ux (\S+) rigid$', plates_in, flags=re.M)
+    k_rot = re.findall(r'^spring plate_(?:left|right)\.u1 ry (\S+) rigid$', plates_in, flags=re.M)
+    check('frame spring 1/c in the shellfe input', len(k_frame) == 1 and
+          abs(float(k_frame[0]) - 1.0 / (C_FRAME * 1e-3)) <= 1e-9 * float(k_frame[0]), str(k_frame))
+    check('head rotational springs 1/s on both heads, no rigid ry clamp', len(k_rot) == 2 and
+          all(abs(float(k) - 1.0 / S_HEAD) <= 1e-12 for k in k_rot) and 'ry 0' not in plates_in, str(k_rot))
+
+    rows = [l.strip().split(',') for l in open(os.path.join(out, 'load_displacement.csv')) if l.strip()]
+    c = {n: i for i, n in enumerate(rows[0])}
+    d_act = float(rows[-1][c['head_disp_mm']]) * 1e-3     # actuator travel [m]
+    F = float(rows[-1][c['load_N']])
+    P = vtk_array(last_vtu(out), 'Points')
+    U = vtk_array(last_vtu(out), 'displacement')
+    n = len(P) // 3
+    zmax = max(P[3 * i + 2] for i in range(n))
+    heads = [i for i in range(n) if abs(P[3 * i + 2] - zmax) <= 1e-6]
+    ux = [U[3 * i] for i in heads]
+    lag = C_FRAME * 1e-3 * F
+    print(f'     actuator {d_act * 1e3:.4f} mm, load {F:.4f} N, heads at {min(ux) * 1e3:.6f}..{max(ux) * 1e3:.6f} mm,'
+          f' actuator - c F = {(d_act - lag) * 1e3:.6f} mm')
+    check('load positive', F > 0, f'{F}')
+    check('both heads move as one in X', len(heads) >= 2 and max(ux) - min(ux) <= 1e-9 * d_act, str(ux))
+    # F is printed with 17 digits and read back; the head lag is c F to the Newton tolerance
+    check('head lags the actuator by c F', abs(ux[0] - (d_act - lag)) <= 1e-4 * lag, f'{ux[0]} vs {d_act - lag}')
+    R = vtk_array(last_vtu(out), 'rotation')
+    ry = [R[3 * i + 1] for i in heads]
+    length = zmax - min(P[3 * i + 2] for i in range(n))
+    print(f'     head rotation about Y {min(ry):.5f}..{max(ry):.5f} rad (d/L = {d_act / length:.5f})')
+    xmid = sum(P[3 * i] for i in range(n)) / n
+    for side, group in (('left', [R[3 * i + 1] for i in heads if P[3 * i] < xmid]),
+                        ('right', [R[3 * i + 1] for i in heads if P[3 * i] > xmid])):
+        check(f'{side} head turns as one about Y', len(group) >= 2 and
+              max(group) - min(group) <= 1e-9 * max(abs(g) for g in group), str(group))
+    check('heads turn by more than 0.1 d/L', min(abs(r) for r in ry) > 0.1 * d_act / length, str(ry))
+
+    for tag, extra, words in [
+            ('negative_frame', ['-var', 'eff_frame', '-0.01'], ['ERROR', 'eff_frame', 'eff_frame >= 0']),
+            ('frame_rigid_plates', ['-var', 'eff_frame', '0.01', '-var', 'plates', 'rigid'],
+             ['ERROR', 'eff_frame', 'plates shell'])]:
+        out, rc, text = hload(tag, top, *extra)
+        log = text + (open(os.path.join(out, 'log.lammps')).read() if os.path.exists(os.path.join(out, 'log.lammps')) else '')
+        err = [l for l in log.splitlines() if 'ERROR' in l]
+        check(f'{tag}: stops with an error', rc not in (0, None), f'rc {rc}')
+        check(f'{tag}: the error names the variable and what is allowed',
+              any(all(w in l for w in words) for l in err), '\n'.join(err[-3:]) or log[-1500:])
+        check(f'{tag}: stops before the preparation', 'Setting up run' not in log, log[-800:])
+    print('PASS' if not failures else 'FAILED: ' + '; '.join(failures))
+    return exit_code()
+
+
+if __name__ == '__main__':
+    sys.exit(main())
