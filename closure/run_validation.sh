@@ -14,20 +14,10 @@ eps=${3:-0.06}
 cache=${4:-$out/cache}
 tool=${DSPILE_CLOSURE:-$top/build-closure/dspile-closure}
 lmp=${DSPILE_LMP:-$top/build/lmp}
-mkdir -p "$out"
 common=(--setup "$top/closure/setups/triaxial.cfg" --cache "$cache" --grid 0.25 --set "lmp=$lmp" --set "N=$n"
         --set "eps_end=$eps")
 # effect strength seed noise-seed (seeds: primes > 10000 outside the search packings 10007 10009 10037)
 cases=("shape_rolling 0.15 10061 3" "shape_rolling 0.3 10061 3" "surface_roughness 0.15 10091 7"
        "contact_stiffness 0.4 10069 5" "loading_rate 3.0 10093 8" "none - 10067 4" "hidden:eff_xkratio 1.0 10079 6" "hidden:eff_xkratio 3.0 10079 6")
-for c in "${cases[@]}"; do
-  read -r effect strength seed noise <<< "$c"
-  name=$(echo "${effect}_${strength}" | tr ':' '_')
-  args=(--effect "$effect" --seed "$seed" --noise-seed "$noise")
-  [ "$strength" != "-" ] && args+=(--strength "$strength")
-  echo "== $name"
-  "$tool" validate "${common[@]}" "${args[@]}" --out "$out/$name" > "$out/$name.log" 2>&1 || true
-  tail -3 "$out/$name.log"
-done
-/usr/bin/python3 "$top/closure/validation_table.py" "$out" > "$out/validation.md"
-cat "$out/validation.md"
+source "$top/closure/validation_cases.sh"
+run_validation_cases

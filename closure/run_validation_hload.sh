@@ -13,18 +13,8 @@ out=${1:?usage: run_validation_hload.sh OUT_DIR [CACHE]}
 cache=${2:-$out/cache}
 tool=${DSPILE_CLOSURE:-$top/build/closure/dspile-closure}
 source "$top/scripts/env.sh"
-mkdir -p "$out"
 common=(--setup "$top/closure/setups/hload.cfg" --cache "$cache" --grid 1.0)
 # effect strength seed noise-seed (seeds: primes > 10000 outside the search packings 10007 10009 10037)
 cases=("none - 10067 4" "frame_compliance 0.04 10061 3" "hidden:emod 5.0e7 10079 6" "head_fixity 2.0 10091 7")
-for c in "${cases[@]}"; do
-  read -r effect strength seed noise <<< "$c"
-  name=$(echo "${effect}_${strength}" | tr ':' '_')
-  args=(--effect "$effect" --seed "$seed" --noise-seed "$noise")
-  [ "$strength" != "-" ] && args+=(--strength "$strength")
-  echo "== $name"
-  "$tool" validate "${common[@]}" "${args[@]}" --out "$out/$name" > "$out/$name.log" 2>&1 || true
-  tail -3 "$out/$name.log"
-done
-"$DSPILE_PYTHON" "$top/closure/validation_table.py" "$out" > "$out/validation.md"
-cat "$out/validation.md"
+source "$top/closure/validation_cases.sh"
+run_validation_cases

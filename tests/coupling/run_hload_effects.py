@@ -10,8 +10,8 @@ head_fixity (eff_head_rot = s rad/(N m)): the shellfe input must hold the heads'
 1/s instead of the rigid clamp, and the heads must then rotate as one about Y, by more than a tenth of d/L (a rigid
 clamp keeps ry = 0; s = 5 is about as compliant as the plate itself, EI/L = 0.22 N m/rad, so the head turns by a
 good part of a free head's 1.5 d/L).
-Bad input: a negative eff_frame, and an FE-side effect with rigid plates, stop the run at once with an ERROR
-naming the variable and what is allowed.
+Bad input: a negative eff_frame (at once, before the preparation) and an FE-side effect with rigid plates (when
+the plates are made) stop the run with an ERROR naming the variable and what is allowed.
 
 usage: run_hload_effects.py [N (800)] [d_end m (0.002)]   (lmp, shellfe, mpiexec, sources from DSPILE_*)
 """
@@ -59,7 +59,8 @@ def main():
     check('frame spring 1/c in the shellfe input', len(k_frame) == 1 and
           abs(float(k_frame[0]) - 1.0 / (C_FRAME * 1e-3)) <= 1e-9 * float(k_frame[0]), str(k_frame))
     check('head rotational springs 1/s on both heads, no rigid ry clamp', len(k_rot) == 2 and
-          all(abs(float(k) - 1.0 / S_HEAD) <= 1e-12 for k in k_rot) and 'ry 0' not in plates_in, str(k_rot))
+          all(abs(float(k) - 1.0 / S_HEAD) <= 1e-12 for k in k_rot) and
+          not re.search(r'^fix plate_\w+\.u1 ry ', plates_in, flags=re.M), str(k_rot))
 
     rows = [l.strip().split(',') for l in open(os.path.join(out, 'load_displacement.csv')) if l.strip()]
     c = {n: i for i, n in enumerate(rows[0])}
@@ -99,7 +100,8 @@ def main():
         check(f'{tag}: stops with an error', rc not in (0, None), f'rc {rc}')
         check(f'{tag}: the error names the variable and what is allowed',
               any(all(w in l for w in words) for l in err), '\n'.join(err[-3:]) or log[-1500:])
-        check(f'{tag}: stops before the preparation', 'Setting up run' not in log, log[-800:])
+        if tag == 'negative_frame':   # the range checks run first; the plates kind is known after preparation
+            check(f'{tag}: stops before the preparation', 'Setting up run' not in log, log[-800:])
     print('PASS' if not failures else 'FAILED: ' + '; '.join(failures))
     return exit_code()
 
