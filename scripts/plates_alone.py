@@ -6,7 +6,9 @@ condition and ties, drops the sand's side (partner commands, the air pressure th
 the plate, the VTK output), prescribes the loaded head's ux up to the run's final head displacement in load steps,
 runs shellfe standalone and writes OUT/plates_alone.csv: head_disp_mm, plates_alone_N (the head reaction in X of
 both heads, as in.hload's load). Nonlinear like the coupled run, so the difference to the coupled load is what the
-sand carries.
+sand carries. With a loading-frame spring of stiffness K on the head (in.hload's eff_frame: `spring HEAD ux K
+rigid`), head_disp_mm is the actuator's travel as in the coupled run: the head is prescribed at u and the
+actuator behind the spring stands at u + F / K (statics of the series spring; the spring itself is dropped).
 
 usage: plates_alone.py OUT SHELLFE [steps (30)]
   the final head displacement is the last one of OUT/load_displacement.csv
@@ -34,9 +36,13 @@ def main():
     if head is None:
         sys.exit(f'{out}/plates.in: no "partner head SET ux velocity V" line: not a coupled in.hload run')
     keep = []
+    k_frame = None
     for l in src:
         w = l.split()
         if not w or w[0] in ('partner', 'pressure', 'elemset', 'output', 'analysis'):
+            continue
+        if w[:3] == ['spring', head, 'ux']:
+            k_frame = float(w[3])  # the frame: the head is prescribed below, the spring's stretch added after
             continue
         if w[0] == 'fix' and w[1] == head:
             continue  # re-written below with the head displacement
@@ -56,9 +62,12 @@ def main():
     with open(os.path.join(out, 'plates_alone.csv'), 'w') as f:
         f.write('head_disp_mm,plates_alone_N\n')
         for q in rows:
-            f.write(f"{1000.0 * d_end * float(q['time']):.6g},{sum(float(q[k]) for k in heads):.10g}\n")
+            force = sum(float(q[k]) for k in heads)
+            travel = d_end * float(q['time']) + (force / k_frame if k_frame else 0.0)
+            f.write(f"{1000.0 * travel:.6g},{force:.10g}\n")
     last = rows[-1]
-    print(f'plates alone: {sum(float(last[k]) for k in heads):.3f} N at {1000 * d_end:.2f} mm ({path})')
+    print(f'plates alone: {sum(float(last[k]) for k in heads):.3f} N at {1000 * d_end:.2f} mm head displacement'
+          f'{" (plus the frame spring stretch)" if k_frame else ""} ({path})')
 
 
 if __name__ == '__main__':

@@ -90,6 +90,18 @@ def main():
               max(group) - min(group) <= 1e-9 * max(abs(g) for g in group), str(group))
     check('heads turn by more than 0.1 d/L', min(abs(r) for r in ry) > 0.1 * d_act / length, str(ry))
 
+    # the plates-alone curve of scripts/plates_alone.py (main job) works with a frame spring: it drops the spring,
+    # prescribes the head and puts its points at the actuator's travel u + F / K
+    py = os.environ.get('DSPILE_PYTHON', sys.executable)
+    rc2, text2, _ = run_guarded([py, os.path.join(SRC, 'scripts', 'plates_alone.py'), out, SHELLFE, '5'], out, GUARD)
+    check('plates_alone.py runs on a run with a frame spring', rc2 == 0, text2[-1500:])
+    if rc2 == 0:
+        pa = [l.strip().split(',') for l in open(os.path.join(out, 'plates_alone.csv')) if l.strip()][1:]
+        travel, force = float(pa[-1][0]) * 1e-3, float(pa[-1][1])
+        check("plates alone: last point at head + F / K (6 digits written)",
+              abs(travel - (d_act + C_FRAME * 1e-3 * force)) <= 1e-5 * travel,
+              f'{travel} vs {d_act + C_FRAME * 1e-3 * force}')
+
     for tag, extra, words in [
             ('negative_frame', ['-var', 'eff_frame', '-0.01'], ['ERROR', 'eff_frame', 'eff_frame >= 0']),
             ('frame_rigid_plates', ['-var', 'eff_frame', '0.01', '-var', 'plates', 'rigid'],
