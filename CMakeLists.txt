@@ -19,8 +19,8 @@ find_package(GTest REQUIRED)
 
 include(cmake/FindLiggghts.cmake)
 
-# The measured data and the paper live in ../shared beside the checkout (data, not code).
-set(DSPILE_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "Folder with seeds/, data/, REFERENCE.md")
+# The measured data the tests compare with (data/README.md: sources); inside the repository.
+set(DSPILE_DATA_DIR "${PROJECT_SOURCE_DIR}/data")
 # Debian's python3 (with python3-matplotlib / numpy from apt), not whatever python3 comes first on PATH.
 if(EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3)

@@ -12,5 +12,5 @@ mkdir -p "$out"
 cd "$top/inputs"
 mpirun -np "$np" "$top/build/lmp" -in in.triaxial -var out "$out" -log "$out/log.liggghts"
 "$DSPILE_PYTHON" "$top/scripts/make_pvd.py" "$out/particles.pvd" "$out/particles_" vtp 2.5e-6
-"$DSPILE_PYTHON" "$top/scripts/plot_triaxial.py" "$out" "${DSPILE_SHARED_DIR:-$top/../shared}/data/toyoura_triaxial_49kPa_dense.csv"
+"$DSPILE_PYTHON" "$top/scripts/plot_triaxial.py" "$out" "$top/data/toyoura_triaxial_49kPa_dense.csv"
 echo "triaxial test done: figure $out/triaxial.png, data $out/triaxial.csv, particles $out/particles.pvd"

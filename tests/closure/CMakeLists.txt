@@ -14,7 +14,7 @@ dspile_add_run_test(NAME closure_bad_setup
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/support/expect_error.py
           ${CMAKE_CURRENT_SOURCE_DIR}/bad_setup.table --
           $<TARGET_FILE:dspile-closure> check-data --setup {input}
-          --data ${DSPILE_SHARED_DIR}/data/toyoura_triaxial_49kPa_dense.csv
+          --data ${DSPILE_DATA_DIR}/toyoura_triaxial_49kPa_dense.csv
   LABELS closure)
 
 # The tool's logic against a closed-form stand-in model with known effect signatures (fake_lmp.py): undeclared

@@ -63,7 +63,7 @@ def main():
     shutil.copytree(os.path.join(TOP, 'inputs'), os.path.join(priv, 'inputs'))
     shutil.copy(os.path.join(HERE, 'fake_lmp.py'), os.path.join(priv, 'fake_lmp.py'))
     text = open(cfg).read().replace('= ../../inputs', '= ./inputs')
-    text = text.replace('data = ../../../shared', 'data = ' + os.path.normpath(os.path.join(TOP, '..', 'shared')))
+    text = text.replace('data = ../../data', 'data = ' + os.path.join(TOP, 'data'))
     text = text.replace('plot_script = ../../closure', 'plot_script = ' + os.path.join(TOP, 'closure'))
     open(os.path.join(priv, 'setup.cfg'), 'w').write(text)
     run = ['run', '--setup', os.path.join(priv, 'setup.cfg'), '--cache', os.path.join(priv, 'cache'),

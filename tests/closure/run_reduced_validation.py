@@ -7,7 +7,7 @@ a) "measured" data made by the model with one catalog effect (contact stiffness:
 b) the same without any effect (another unseen packing): the tool must add no effect.
 The truth is the strength the data were made with; this script checks the tool's JSON reports against it. Small runs: 300 particles to 6 % axial strain, two candidates.
 
-usage: run_reduced_validation.py DSPILE_CLOSURE      (environment: DSPILE_LMP, DSPILE_SOURCE_DIR, DSPILE_SHARED_DIR;
+usage: run_reduced_validation.py DSPILE_CLOSURE      (environment: DSPILE_LMP, DSPILE_SOURCE_DIR, DSPILE_DATA_DIR;
        DSPILE_CLOSURE_CACHE: a run cache to reuse, default a fresh one)
 """
 import json
@@ -17,11 +17,11 @@ import sys
 import tempfile
 
 src = os.environ.get('DSPILE_SOURCE_DIR', os.path.normpath(os.path.join(os.path.dirname(__file__), '..', '..')))
-shared = os.environ.get('DSPILE_SHARED_DIR', os.path.join(src, '..', 'shared'))
+data_dir = os.environ.get('DSPILE_DATA_DIR', os.path.join(src, 'data'))
 lmp = os.environ.get('DSPILE_LMP', os.path.join(src, 'build', 'lmp'))
 out = tempfile.mkdtemp(prefix='closure_reduced_')
 common = ['--setup', os.path.join(src, 'closure', 'setups', 'triaxial.cfg'),
-          '--data', os.path.join(shared, 'data', 'toyoura_triaxial_49kPa_dense.csv'),
+          '--data', os.path.join(data_dir, 'toyoura_triaxial_49kPa_dense.csv'),
           '--cache', os.environ.get('DSPILE_CLOSURE_CACHE', os.path.join(out, 'cache')), '--jobs', '2', '--grid', '0.25',
           '--set', 'lmp=' + lmp, '--set', 'N=300', '--set', 'eps_end=0.06',
           '--set', 'effects=contact_stiffness,shape_rolling']

@@ -21,7 +21,7 @@ endfunction()
 
 # dspile_add_run_test(NAME name COMMAND cmd args... [LABELS ...])
 # A regression test: a script or program that runs lmp / shellfe and checks the result itself.
-# The command sees DSPILE_LMP, DSPILE_SHELLFE, DSPILE_MPIEXEC, DSPILE_SOURCE_DIR in its environment.
+# The command sees DSPILE_LMP, DSPILE_SHELLFE, DSPILE_MPIEXEC, DSPILE_SOURCE_DIR, DSPILE_DATA_DIR in its environment.
 function(dspile_add_run_test)
   cmake_parse_arguments(T "" "NAME" "COMMAND;LABELS" ${ARGN})
   add_test(NAME ${T_NAME} COMMAND ${T_COMMAND} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
@@ -30,7 +30,7 @@ function(dspile_add_run_test)
       "DSPILE_LMP=$<TARGET_FILE:lmp>"
       "DSPILE_MPIEXEC=${mpiexec_str}"
       "DSPILE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-      "DSPILE_SHARED_DIR=${DSPILE_SHARED_DIR}")
+      "DSPILE_DATA_DIR=${DSPILE_DATA_DIR}")
   if(TARGET shellfe)
     list(APPEND env "DSPILE_SHELLFE=$<TARGET_FILE:shellfe>")
   endif()
