@@ -1,5 +1,5 @@
 // Consistent nodal forces: a point force on a triangle is shared by its three nodes with the barycentric weights
-// of its point of application (REFERENCE.md section 7; the scheme of Project Chrono's contact surface meshes and
+// of its point of application (doc/reference.md section 7; the scheme of Project Chrono's contact surface meshes and
 // of the YADE-OOFEM coupling). The weights sum to one, so the total force is kept; sum_i w_i x_i is the point of
 // application, so the moment about any point is kept too (exactly when the point lies in the triangle's plane,
 // as a LIGGGHTS contact point does).

@@ -37,7 +37,7 @@ class StructurePartner {
   // DEM side estimates it, else empty) the interface stiffness: 3 per FE node [N/m], the diagonal of the sand
   // contacts' stiffness at the sent positions, so that the force on node i changes by about -K_i (u_i - u_sent,i)
   // when the face moves. A quasi-static structure adds K to its tangent and K u_sent to its load: the staggered
-  // exchange is then stable even when the contacts are much stiffer than the plate (REFERENCE.md section 7).
+  // exchange is then stable even when the contacts are much stiffer than the plate (doc/reference.md section 7).
   virtual void set_forces(std::int64_t step, const std::vector<double> &forces,
                           const std::vector<double> &interface_stiffness) = 0;
 

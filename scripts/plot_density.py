@@ -13,7 +13,7 @@ import matplotlib
 matplotlib.use('Agg')
 import matplotlib.pyplot as plt  # noqa: E402
 
-# Toyoura sand porosity at the relative densities of the paper (REFERENCE.md section 4:
+# Toyoura sand porosity at the relative densities of the paper (doc/reference.md section 4:
 # e = emax - Dr (emax - emin), emax 0.977, emin 0.597-0.605; n = e / (1 + e)).
 TOYOURA_N = {'Dr 90 %': 0.388, 'Dr 80 %': 0.402}
 

@@ -3,7 +3,7 @@
 //   pair_style gran model rrlinear tangential history rolling_friction rrlinear
 //
 // Linear spring with stiffness from the deformability method of the PFC 6 linear model (Itasca, PFC 6.0
-// documentation, "Linear Model" and "Rolling Resistance Linear Model"; dspile REFERENCE.md section 2):
+// documentation, "Linear Model" and "Rolling Resistance Linear Model"; doc/reference.md section 2):
 //   kn = A Emod / L,  A = pi rbar^2
 //   ball-ball:   rbar = min(R1, R2), L = R1 + R2
 //   ball-facet:  rbar = R,           L = R        (so kn = pi R Emod)

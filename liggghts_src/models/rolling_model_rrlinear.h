@@ -4,7 +4,7 @@
 //
 // Itasca, PFC 6.0 documentation, "Rolling Resistance Linear Model"; Iwashita & Oda (1998), J. Eng. Mech.
 // 124(3) 285-292; Ai, Chen, Rotter & Ooi (2011), Powder Technol. 206, 269-282 (model type A, "elastic-plastic
-// spring"); dspile REFERENCE.md section 2:
+// spring"); doc/reference.md section 2:
 //   Rbar = R1 R2 / (R1 + R2)   (ball-facet: Rbar = R)
 //   kr   = ks Rbar^2           (ks = sidata.kt from the normal model)
 //   M   <- M - kr dtheta_b     (dtheta_b: bending part of the relative rotation increment (w1 - w2) dt,

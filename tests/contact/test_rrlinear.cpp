@@ -1,6 +1,6 @@
 // Unit tests of the rrlinear contact model (PFC 6 rolling-resistance linear) inside libliggghts.
 //
-// Every expectation is an independent reference: the closed-form law of REFERENCE.md section 2 (written out
+// Every expectation is an independent reference: the closed-form law of doc/reference.md section 2 (written out
 // here from the radii and material values, not taken from the model code), or LIGGGHTS' own hooke/stiffness +
 // tangential history + rolling_friction epsd2 on a case where both laws coincide.
 #include <gtest/gtest.h>
@@ -79,7 +79,7 @@ std::string uniformMaterial(int ntypes, const Material &m) {
 
 const char *kPairRrlinear = "pair_style gran model rrlinear tangential history rolling_friction rrlinear\npair_coeff * *\n";
 
-// Reference law, REFERENCE.md section 2 (PFC 6 linear model, deformability method).
+// Reference law, doc/reference.md section 2 (PFC 6 linear model, deformability method).
 double knBallBall(double emod, double r1, double r2) {
   const double rbar = std::min(r1, r2);
   return kPi * rbar * rbar * emod / (r1 + r2);

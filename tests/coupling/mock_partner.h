@@ -38,7 +38,7 @@ class MockPartner : public dspile::coupling::StructurePartner {
  public:
   MockPartner(std::vector<GridPlate> plates, MockOptions opt);
   dspile::coupling::ShellMesh mesh() override { return mesh_; }
-  // Spring mode with an interface stiffness K: each node solves (k + K) u = f + K u_sent (REFERENCE.md section 7).
+  // Spring mode with an interface stiffness K: each node solves (k + K) u = f + K u_sent (doc/reference.md section 7).
   void set_forces(std::int64_t step, const std::vector<double> &forces, const std::vector<double> &stiffness) override;
   void advance(std::int64_t step, double dt) override;
   std::vector<double> positions() override { return face_; }

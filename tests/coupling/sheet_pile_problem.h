@@ -1,5 +1,5 @@
 // Shared by the shellfe-partner tests (test_shellfe_partner.cpp, test_partner_restart.cpp): one sheet pile of the
-// paper's specimen size (60 mm wide, 160 mm high, aluminium 0.5 mm; REFERENCE.md section 1), mid-surface at
+// paper's specimen size (60 mm wide, 160 mm high, aluminium 0.5 mm; doc/reference.md section 1), mid-surface at
 // x = 30 mm, normal +X; base (pile.v0) clamped, head (pile.v1) with a prescribed ux for the partner to drive.
 #pragma once
 #include "petsc_environment.h"

@@ -116,7 +116,7 @@ fix nve all nve/sphere)");
 
 TEST(ShellfePartner, InterfaceStiffnessMakesTheStaggeredExchangeStable) {
   // Without the interface stiffness the quasi-static plate answers the last forces and overshoots: the force on
-  // the plate swings far from the grains' weight (this is the instability of REFERENCE.md section 7).
+  // the plate swings far from the grains' weight (this is the instability of doc/reference.md section 7).
   const GrainsOnPlate bare = grains_on_thin_plate(10, "none", 12, 250);
   double swing = 0;
   for (double f : bare.fz) swing = std::max(swing, std::fabs(f + kGrainWeight));

@@ -1,4 +1,4 @@
-// Benchmark problems of REFERENCE.md section 6, built in C++ (symmetric parts of the shells, as is standard).
+// Benchmark problems of doc/reference.md section 6, built in C++ (symmetric parts of the shells, as is standard).
 #pragma once
 #include "shell_test_util.h"
 

@@ -1,4 +1,4 @@
-// Linear benchmarks of the flat shell element against beam theory and the published values of REFERENCE.md
+// Linear benchmarks of the flat shell element against beam theory and the published values of doc/reference.md
 // section 6 (MacNeal & Harder 1985; Belytschko et al. 1985).
 #include <cstdio>
 
@@ -84,8 +84,8 @@ TEST(ShellLinear, PinchedCylinder) {
   EXPECT_NEAR(last / ref, 1.0, 0.03);
 }
 
-// Closed pinched hemisphere: radial displacement at the loads 0.0924 (REFERENCE.md; closed version, e.g. Simo,
-// Fox & Rifai 1989 - the 18-degree-hole version of MacNeal & Harder has 0.094).
+// Closed pinched hemisphere: radial displacement at the loads 0.0924 (doc/reference.md section 6; closed version,
+// e.g. Simo, Fox & Rifai 1989 - the 18-degree-hole version of MacNeal & Harder has 0.094).
 TEST(ShellLinear, PinchedHemisphere) {
   const double ref = 0.0924;
   double last = 0;

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Small triaxial test (inputs/in.triaxial, a few hundred particles) checked on physics that cannot be faked:
 - the stress ratio rises above 2 (a dense frictional granular packing; the measured Toyoura value is 5.4);
-- the sample first contracts, then dilates (dense sand: Fukushima & Tatsuoka 1984; REFERENCE.md section 4);
+- the sample first contracts, then dilates (dense sand: Fukushima & Tatsuoka 1984; doc/reference.md section 4);
 - the lateral stress stays at the 50 kPa confinement (drained, servo-held);
 - 1 and 2 MPI ranks agree within DEM scatter, the scatter being measured here from runs on other packings
   (other insertion seeds) on 1 rank:

@@ -53,7 +53,7 @@ class Solver {
   // Sets the prescribed value of dof on every node of a set (the set must carry that constraint in the problem);
   // the value is absolute (not scaled by the load factor).
   void set_prescribed(const std::string &set, int dof, double value);
-  // Interface springs (e.g. the linearised contact stiffness of the sand, REFERENCE.md section 7): per node and
+  // Interface springs (e.g. the linearised contact stiffness of the sand, doc/reference.md section 7): per node and
   // translational direction a stiffness k and an anchor displacement u0 add the force k (u - u0) to the internal
   // force and k to the tangent. Empty vectors remove them. Sizes 3 per node.
   void set_interface_springs(const std::vector<double> &k, const std::vector<double> &u0);
