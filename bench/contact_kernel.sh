@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Contact-kernel benchmark (issue 6, item 1): particle-steps per second of dspile's rrlinear + damping/local
-# against LIGGGHTS' hooke/stiffness + epsd2 + fix viscous, on the same dense periodic packing (the triaxial
-# specimen at 50 kPa), same steps, in the same run. Prints a table and appends it to bench/results.md with the machine and date.
+# Contact-kernel benchmark (goal: rrlinear at least as fast as LIGGGHTS' built-in law): particle-steps per second of
+# dspile's rrlinear + damping/local against LIGGGHTS' hooke/stiffness + epsd2 + fix viscous, on the same dense
+# periodic packing (the triaxial specimen at 50 kPa), same steps, in the same run. Prints a table and appends it to
+# bench/results.md with the machine and date.
 # usage: bench/contact_kernel.sh [N particles (8000)] [steps (20000)] [ranks (2)]
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Coupling-overhead benchmark (issue 6, item 2): DEM throughput of the horizontal loading test's loading stage
-# with the plates coupled to shellfe against the same run with the plates as rigid meshes, and how the time per
-# exchange grows with the plate mesh (elements per plate: 120, 300 = the paper's, 1200, 4800).
+# Coupling-overhead benchmark (goal: coupled >= 0.9 of rigid): DEM throughput of the horizontal loading test's
+# loading stage with the plates coupled to shellfe against the same run with the plates as rigid meshes, and how the
+# time per exchange grows with the plate mesh (elements per plate: 120, 300 = the paper's, 1200, 4800).
 # The specimen is in.hload's with the Toyoura PSD scaled 36x and N = 1500 (the most the insertion box holds at
 # that scale; a smaller, coarser specimen than the 10000 at 21x), loaded to d_end; the preparation is the same in
 # every run and not timed (LIGGGHTS' last "Loop time" is

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Main-job benchmark (issue 6, items 4 and 5): wall time and peak memory of the full horizontal loading test
-# (scripts/hload.sh: inputs/in.hload, 10000 particles, 15 mm, 2 DEM ranks + the spawned shellfe) under
-# /usr/bin/time -v, with the time split into preparation and loading (LIGGGHTS' loop times) and the load at 6 and
-# 15 mm beside it, so a speed-up that changed the physics shows. Appends the table to bench/results.md.
+# Main-job benchmark (goal: under 5 minutes on 2 cores, with its peak memory): wall time and peak memory of the full
+# horizontal loading test (scripts/hload.sh: inputs/in.hload, 10000 particles, 15 mm, 2 DEM ranks + the spawned
+# shellfe) under /usr/bin/time -v, with the time split into preparation and loading (LIGGGHTS' loop times) and the
+# load at 6 and 15 mm beside it, so a speed-up that changed the physics shows. Appends the table to
+# bench/results.md.
 # usage: bench/main_job.sh [extra -var NAME VALUE pairs for in.hload, e.g. -var couple_every 100]
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)

@@ -1,11 +1,10 @@
 #!/usr/bin/env bash
-# Scaling benchmark (issue 6, item 3): wall time of the rrlinear + damping/local kernel against particle count
-# (2500 to 40000: one confined periodic packing of N0 particles replicated 1, 2, 4, 8, 16 times by
-# bench/in.kernel_replicate, so density,
-# coordination and contact forces are the same at every size) and against MPI ranks (1, 2 and 4, the last one
-# oversubscribed on a 2-core machine to show that the domain decomposition works). Prints a table with the
-# growth exponent of the cost with particle count (least squares of log time on log N; goal: 1 = linear) and
-# appends it to bench/results.md with the machine and date.
+# Scaling benchmark (goal: cost linear in the particle count): wall time of the rrlinear + damping/local kernel
+# against particle count (2500 to 40000: one confined periodic packing of N0 particles replicated 1, 2, 4, 8, 16
+# times by bench/in.kernel_replicate, so density, coordination and contact forces are the same at every size) and
+# against MPI ranks (1, 2 and 4, the last one oversubscribed on a 2-core machine to show that the domain
+# decomposition works). Prints a table with the growth exponent of the cost with particle count (least squares of
+# log time on log N; goal: 1 = linear) and appends it to bench/results.md with the machine and date.
 # usage: bench/scaling.sh [N0 (2500)] [steps (5000)]
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Long-run health soak (issue 7, item 5): a small coupled case (bench/in.soak: 49 grains resting on one shellfe
-# plate, bench/soak_plate.in, coupling every 10 steps, 1 DEM rank + 1 spawned shellfe) over many exchanges.
+# Long-run health soak (a long coupled run must not leak memory or drift): a small coupled case (bench/in.soak: 49
+# grains resting on one shellfe plate, bench/soak_plate.in, coupling every 10 steps, 1 DEM rank + 1 spawned shellfe)
+# over many exchanges.
 #  (a) memory: VmRSS of the run's lmp and shellfe processes sampled every second (bench/soak_monitor.py, only
 #      processes below this script's mpirun), RSS at 10 / 50 / 100 % of the exchanges and the growth in kB per
 #      1000 exchanges fitted over the second half;

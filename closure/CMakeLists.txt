@@ -1,4 +1,5 @@
-# dspile-closure: the closure tool (issue 5, doc/closure.md). C++17, Eigen only; runs the model through lmp.
+# dspile-closure: the closure tool (residual against measured data -> missing effect; doc/closure.md). C++17, Eigen
+# only; runs the model through lmp.
 # Added to the top-level build by `add_subdirectory(closure)`; also builds standalone:
 #   cmake -S closure -B build-closure && cmake --build build-closure -j2
 cmake_minimum_required(VERSION 3.18)

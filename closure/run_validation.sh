@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Validation of dspile-closure (issue 5): for every triaxial catalog effect, "measured" data from the model with
-# that effect at a strength the tool is not told, on a packing it never sees, with noise at the measured data's
-# uncertainty; plus a no-effect control and an out-of-catalog effect (kn/ks). Then the table.
+# Validation of dspile-closure (it must find an effect it was not told of): for every triaxial catalog effect,
+# "measured" data from the model with that effect at a strength the tool is not told, on a packing it never sees,
+# with noise at the measured data's uncertainty; plus a no-effect control and an out-of-catalog effect (kn/ks). Then
+# the table.
 #
 #   closure/run_validation.sh OUT_DIR [N] [EPS_END] [CACHE]      (defaults: 300 particles, 6 % strain)
 #

@@ -1,4 +1,4 @@
-// Run-time registration of the shell coupling fix (fix shell/couple, issue 4) into Modify's fix table.
+// Run-time registration of the shell coupling fix (fix shell/couple, doc/fix_shell_couple.md) into Modify's fix table.
 #include <map>
 #include <string>
 

@@ -1,5 +1,5 @@
-# shellfe: PETSc shell finite-element solver (issue 3): library `shellfe_lib` (static, output name libshellfe.a)
-# and the executable `shellfe` (at the build root).
+# shellfe: PETSc shell finite-element solver for the sheet piles (doc/shellfe.md): library `shellfe_lib` (static,
+# output name libshellfe.a) and the executable `shellfe` (at the build root).
 add_library(shellfe_lib STATIC
   src/element.cpp
   src/corotational.cpp

@@ -1,4 +1,4 @@
-// dspile-closure: closes the loop between a DEM model set-up and measured data (issue 5, doc/closure.md).
+// dspile-closure: closes the loop between a DEM model set-up and measured data (doc/closure.md).
 //
 //   dspile-closure run      --setup FILE [--data CSV] [--out DIR] [--cache DIR] [--jobs N] [--set KEY=VALUE ...]
 //   dspile-closure validate --setup FILE --effect NAME|none|hidden:VAR [--strength S] --seed PRIME

@@ -1,4 +1,4 @@
-# Tests of the closure tool (issue 5, doc/closure.md).
+# Tests of the closure tool (dspile-closure, doc/closure.md).
 # The tool is built here if the top-level build does not add closure/ itself.
 if(NOT TARGET dspile-closure)
   add_subdirectory(${PROJECT_SOURCE_DIR}/closure ${CMAKE_BINARY_DIR}/closure)

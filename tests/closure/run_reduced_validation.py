@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
-"""Reduced validation of the closure tool with the real model (lmp, inputs/in.triaxial), for CI (issue 5):
+"""Reduced validation of the closure tool with the real model (lmp, inputs/in.triaxial), for CI:
 a) "measured" data made by the model with one catalog effect (contact stiffness: Emod x 1.4, strength 0.4,
    not told to the tool) on a packing the tool never sees, with noise at the measured data's uncertainty: the
    tool must name the effect, at least halve the weighted error and recover the strength within 3 of its own
-   packing-equivalent strengths (the issue's 25 % is reported; it is not reachable at this run size);
+   packing-equivalent strengths (the full validation's 25 % is reported; it is not reachable at this run size);
 b) the same without any effect (another unseen packing): the tool must add no effect.
 The truth is the strength the data were made with; this script checks the tool's JSON reports against it. Small runs: 300 particles to 6 % axial strain, two candidates.
 
@@ -56,15 +56,15 @@ def stiffness_found(r):
     ok = (r['effect_added'] == 'contact_stiffness' and r['chi2_after'] <= 0.5 * r['chi2_before']
           and err <= 3.0 * s_pack)
     return ok, ('named %s at %s (truth contact_stiffness %g): strength error %.3g = %.2f x the tool\'s packing-'
-                'equivalent strength %.3g (required <= 3); the issue\'s 25 %% criterion: %s' % (
+                'equivalent strength %.3g (required <= 3); the full validation\'s 25 %% criterion: %s' % (
                     r['effect_added'], r['strength_fitted'], truth, err, err / s_pack, s_pack,
                     'met' if err <= 0.25 * truth else 'NOT met at this run size (%.0f %%)' % (100 * err / truth)))
 
 
 # Checked: the right effect, the weighted error at least halved, and the strength within 3 of the tool's own
-# packing-equivalent strengths of the truth (its error bar must be honest). The issue's 25 % strength criterion is
-# printed but not asserted here: at 300 particles the packing scatter alone moves the strength by more than that
-# (results/closure/validation.md).
+# packing-equivalent strengths of the truth (its error bar must be honest). The full validation's 25 % strength
+# criterion is printed but not asserted here: at 300 particles the packing scatter alone moves the strength by more
+# than that (results/closure/validation.md).
 case('undeclared_stiffness', ['--effect', 'contact_stiffness', '--strength', str(truth), '--seed', '10069',
                               '--noise-seed', '5'], stiffness_found)
 case('control_none', ['--effect', 'none', '--seed', '10067', '--noise-seed', '4'],

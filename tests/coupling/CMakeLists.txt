@@ -1,4 +1,4 @@
-# Coupling tests (issue 4): protocol, transports, fix shell/couple.
+# Coupling tests (LIGGGHTS <-> shellfe): protocol, transports, fix shell/couple.
 add_library(dspile_mock_partner STATIC mock_partner.cpp)
 target_include_directories(dspile_mock_partner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dspile_mock_partner PUBLIC dspile_coupling)
@@ -12,7 +12,7 @@ dspile_add_gtest(NAME coupling_fix_shell_couple SOURCES test_fix_shell_couple.cp
 dspile_add_run_test(NAME coupling_spawn_mpmd_errors
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_coupled_cases.py $<TARGET_FILE:dspile-mock-structure>
   LABELS coupling)
-# Restart of a coupled run (issue 7): restarted = same process continuing, bit for bit (mock and shellfe partners).
+# Restart of a coupled run: restarted = same process continuing, bit for bit (mock and shellfe partners).
 dspile_add_run_test(NAME coupling_restart
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_restart_cases.py $<TARGET_FILE:dspile-mock-structure>
   LABELS coupling)

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""The coupled load curve converges as the coupling interval shrinks (issue 4, doc/reference.md section 7).
+"""The coupled load curve converges as the coupling interval shrinks (the stable staggered scheme
+of doc/reference.md section 7 is only trustworthy if it does).
 
 Runs tests/coupling/in.interval_convergence (one shellfe plate pushed 2 mm into a layer of tethered grains:
 deterministic, no DEM scatter) with the coupling intervals EVERY and compares each load curve (head reaction

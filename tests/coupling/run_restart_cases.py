@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Restart of a coupled run (issue 7): write_restart / read_restart with fix shell/couple, checked against the
+"""Restart of a coupled run: write_restart / read_restart with fix shell/couple, checked against the
 same process continuing (bit for bit) and against stock LIGGGHTS' own restart behaviour (the reference).
 
 One case, three partners: 324 grains (4 layers) fall onto a 20 x 20 mm plate (5 x 5 quads) between four

@@ -1,4 +1,4 @@
-// Restart of the structure partner (issue 7) and its refusal of non-finite numbers, through the protocol
+// Restart of the structure partner and its refusal of non-finite numbers, through the protocol
 // (DemClient <-> in-process StructureServer) with shellfe itself as the partner (ShellfePartner):
 //  - save -> restore into a fresh partner -> the next answers are the same as those of the partner that went on,
 //    bit for bit: static nonlinear (co-rotational rotations, head motion, interface springs, extrapolated motion)

@@ -1,4 +1,4 @@
-# Reliability (issue 7): reproducibility, and lmp against the stock LIGGGHTS binary.
+# Reliability: reproducibility, and lmp against the stock LIGGGHTS binary.
 if(LIGGGHTS_EXECUTABLE)
   dspile_add_run_test(NAME reliability_identical_runs
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_identical_runs.py ${LIGGGHTS_EXECUTABLE})

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Bit-identical runs (issue 7, reproducibility; issue 2, lmp = stock LIGGGHTS):
+"""Bit-identical runs (reproducibility, and lmp = the stock LIGGGHTS binary):
 1. `lmp` and the stock `/usr/bin/liggghts` (the peer code) give identical thermo output and final particle
    states on a stock input that uses only built-in styles;
 2. the same dspile input, seed and rank count run twice give bit-identical output files (CSV and packing),

@@ -1,4 +1,4 @@
-# shellfe tests (issue 3): benchmarks of doc/reference.md section 6, parallel consistency, bad input.
+# shellfe tests: benchmarks of doc/reference.md section 6, parallel consistency, bad input.
 #
 # shellfe_add_gtest is dspile_add_gtest (tests/support/DspileTesting.cmake: same mpirun command, environment and
 # shared MPI main) without the LIGGGHTS test-support library: the shell solver does not depend on LIGGGHTS, and its
