@@ -12,6 +12,12 @@ PACKAGES=(
   libvtk9-dev                           # VTK files
   googletest libgtest-dev               # unit tests
   python3 python3-matplotlib python3-numpy   # figures and test checkers
+  python3-scipy                         # statistics in the test checkers (Student-t quantiles, fits)
+  python3-vtk9                          # reading the VTK output (.vtu/.vtp) back in the tests
+  python3-pytest                        # the Python test runner
+  nlohmann-json3-dev                    # JSON reading and writing in the closure tool (dspile-closure)
+  python3-psutil                        # process memory (RSS) of lmp and shellfe in the benchmarks and the soak
+  yade                                  # YADE, the DEM peer code the sand behaviour is checked against
 )
 missing=()
 for p in "${PACKAGES[@]}"; do
