@@ -4,6 +4,12 @@
 #   shellfe/   shell FE benchmarks             triaxial/ density and triaxial regression runs
 include(${CMAKE_CURRENT_SOURCE_DIR}/support/DspileTesting.cmake)
 
+# The repository is self-contained: no tracked file outside results/ reads or names the folder that used to sit
+# beside the checkout (data/ and doc/reference.md hold what was there).
+add_test(NAME repo_self_contained
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/support/check_self_contained.sh ${PROJECT_SOURCE_DIR})
+dspile_test_shape(repo_self_contained LABELS quick repo)
+
 add_library(dspile_test_support STATIC support/mpi_gtest_main.cpp support/lammps_session.cpp)
 target_include_directories(dspile_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(dspile_test_support PUBLIC dspile_liggghts GTest::gtest)

@@ -21,11 +21,11 @@ dspile_add_run_test(NAME closure_bad_setup
 # effect recovered, control, out-of-catalog effect, cache reuse and invalidation.
 dspile_add_run_test(NAME closure_logic_fake_model
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_fake_checks.py $<TARGET_FILE:dspile-closure>
-  LABELS closure)
+  PROCESSORS 2 LABELS closure)
 
 # Reduced validation with the real model (lmp, inputs/in.triaxial): one undeclared catalog effect on an unseen
 # packing must be named, its strength recovered within 25 % and the weighted error halved; a no-effect control
 # must get no effect. Small runs (a few hundred particles, a few % strain).
 dspile_add_run_test(NAME closure_triaxial_reduced
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_reduced_validation.py $<TARGET_FILE:dspile-closure>
-  LABELS closure)
+  PROCESSORS 2 LABELS closure)

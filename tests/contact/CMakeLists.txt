@@ -17,4 +17,4 @@ dspile_add_run_test(NAME contact_rrlinear_bad_input
 dspile_add_run_test(NAME contact_rrlinear_ranks
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_ranks.py
           ${CMAKE_CURRENT_SOURCE_DIR}/data/in.settle_on_plate ${CMAKE_CURRENT_SOURCE_DIR}/data
-  LABELS contact)
+  PROCESSORS 2 LABELS contact)

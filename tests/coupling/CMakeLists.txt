@@ -11,16 +11,16 @@ dspile_add_gtest(NAME coupling_protocol SOURCES test_protocol.cpp LIBS dspile_mo
 dspile_add_gtest(NAME coupling_fix_shell_couple SOURCES test_fix_shell_couple.cpp NP 2 LIBS dspile_mock_partner LABELS coupling)
 dspile_add_run_test(NAME coupling_spawn_mpmd_errors
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_coupled_cases.py $<TARGET_FILE:dspile-mock-structure>
-  LABELS coupling)
+  PROCESSORS 3 LABELS coupling)
 # Restart of a coupled run: restarted = same process continuing, bit for bit (mock and shellfe partners).
 dspile_add_run_test(NAME coupling_restart
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_restart_cases.py $<TARGET_FILE:dspile-mock-structure>
-  LABELS coupling)
+  PROCESSORS 3 LABELS coupling)
 dspile_add_gtest(NAME coupling_intercomm SOURCES test_intercomm.cpp NP 2 LIBS dspile_mock_partner LABELS coupling)
 dspile_add_run_test(NAME coupling_bad_input
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/support/expect_error.py ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.table
           -- ${DSPILE_MPIEXEC} -np 1 $<TARGET_FILE:lmp> -in {input} -var mock $<TARGET_FILE:dspile-mock-structure>
-  LABELS coupling)
+  PROCESSORS 2 LABELS coupling)
 
 # With shellfe as the partner (test adapter ShellfePartner, in-process): needs the shell solver library.
 if(TARGET shellfe_lib)
@@ -28,13 +28,13 @@ if(TARGET shellfe_lib)
   dspile_add_gtest(NAME coupling_partner_restart SOURCES test_partner_restart.cpp
                    LIBS shellfe_partner dspile_mock_partner LABELS coupling)
   dspile_add_run_test(NAME coupling_shellfe_partner_mode
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_shellfe_partner_cases.py LABELS coupling)
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_shellfe_partner_cases.py PROCESSORS 3 LABELS coupling)
   dspile_add_run_test(NAME coupling_hload_shell
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_hload_shell.py 1000 0.003 2 LABELS coupling)
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_hload_shell.py 1000 0.003 2 PROCESSORS 3 LABELS coupling)
   dspile_add_run_test(NAME coupling_hload_ranks
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_hload_ranks.py 800 0.002 LABELS coupling)
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_hload_ranks.py 800 0.002 PROCESSORS 3 LABELS coupling)
   dspile_add_run_test(NAME coupling_hload_effects
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_hload_effects.py 800 0.002 LABELS coupling)
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_hload_effects.py 800 0.002 PROCESSORS 2 LABELS coupling)
   dspile_add_run_test(NAME coupling_interval_convergence
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_interval_convergence.py LABELS coupling)
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_interval_convergence.py PROCESSORS 2 LABELS coupling)
 endif()

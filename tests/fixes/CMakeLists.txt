@@ -7,9 +7,7 @@ target_compile_options(dspile_test_fixes PRIVATE -Wno-deprecated-declarations -W
 dspile_add_gtest(NAME fixes_damping_local SOURCES test_damping_local.cpp LIBS dspile_test_fixes LABELS fixes)
 dspile_add_gtest(NAME fixes_measure_sphere SOURCES test_measure_sphere.cpp LIBS dspile_test_fixes LABELS fixes)
 # the same executable on 2 ranks (domain decomposition, ghost atoms, reverse communication)
-add_test(NAME fixes_measure_sphere_np2 COMMAND ${DSPILE_MPIEXEC} -np 2 $<TARGET_FILE:fixes_measure_sphere>
-         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(fixes_measure_sphere_np2 PROPERTIES ENVIRONMENT "${DSPILE_TEST_ENV}" LABELS "unit;fixes")
+dspile_add_mpi_test(NAME fixes_measure_sphere_np2 TARGET fixes_measure_sphere NP 2 LABELS fixes)
 dspile_add_gtest(NAME fixes_servo_periodic SOURCES test_servo_periodic.cpp LIBS dspile_test_fixes LABELS fixes)
 
 # Bad input for damping/local, servo/periodic, measure/sphere: each case must stop lmp with an ERROR naming the
@@ -18,6 +16,4 @@ dspile_add_run_test(NAME fixes_bad_input
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/support/expect_error.py
           ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.table -- $<TARGET_FILE:lmp> -in {input}
   LABELS fixes)
-add_test(NAME fixes_servo_periodic_np2 COMMAND ${DSPILE_MPIEXEC} -np 2 $<TARGET_FILE:fixes_servo_periodic>
-         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(fixes_servo_periodic_np2 PROPERTIES ENVIRONMENT "${DSPILE_TEST_ENV}" LABELS "unit;fixes")
+dspile_add_mpi_test(NAME fixes_servo_periodic_np2 TARGET fixes_servo_periodic NP 2 LABELS fixes)

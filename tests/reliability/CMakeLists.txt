@@ -1,6 +1,7 @@
 # Reliability: reproducibility, and lmp against the stock LIGGGHTS binary.
 if(LIGGGHTS_EXECUTABLE)
   dspile_add_run_test(NAME reliability_identical_runs
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_identical_runs.py ${LIGGGHTS_EXECUTABLE})
-  set_tests_properties(reliability_identical_runs PROPERTIES PROCESSORS 2 TIMEOUT 900)
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_identical_runs.py ${LIGGGHTS_EXECUTABLE}
+    PROCESSORS 2 LABELS reliability)
+  set_tests_properties(reliability_identical_runs PROPERTIES TIMEOUT 900)
 endif()

@@ -4,7 +4,7 @@
 # shared MPI main) without the LIGGGHTS test-support library: the shell solver does not depend on LIGGGHTS, and its
 # tests should build and run even when the LIGGGHTS add-on does not compile.
 function(shellfe_add_gtest)
-  cmake_parse_arguments(T "" "NAME;NP" "SOURCES" ${ARGN})
+  cmake_parse_arguments(T "" "NAME;NP" "SOURCES;LABELS" ${ARGN})
   if(NOT T_NP)
     set(T_NP 1)
   endif()
@@ -13,7 +13,8 @@ function(shellfe_add_gtest)
   target_include_directories(${T_NAME} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)  # header-only helpers
   add_test(NAME ${T_NAME} COMMAND ${DSPILE_MPIEXEC} -np ${T_NP} $<TARGET_FILE:${T_NAME}>
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(${T_NAME} PROPERTIES ENVIRONMENT "${DSPILE_TEST_ENV}" LABELS "unit;shellfe")
+  set_tests_properties(${T_NAME} PROPERTIES ENVIRONMENT "${DSPILE_TEST_ENV}")
+  dspile_test_shape(${T_NAME} PROCESSORS ${T_NP} LABELS unit shellfe ${T_LABELS})
 endfunction()
 
 shellfe_add_gtest(NAME shellfe_linear SOURCES test_linear_benchmarks.cpp)
@@ -26,7 +27,7 @@ endforeach()
 
 # executable runs: input file, pressure load, VTK/PVD/CSV output, 1 vs 2 ranks
 dspile_add_run_test(NAME shellfe_run_checks
-  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_shellfe_checks.py LABELS shellfe)
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_shellfe_checks.py PROCESSORS 2 LABELS shellfe)
 # bad input: each case must stop with a clear ERROR and a non-zero exit, never hang
 dspile_add_run_test(NAME shellfe_bad_input
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/support/expect_error.py
@@ -36,4 +37,4 @@ shellfe_add_gtest(NAME shellfe_support_springs SOURCES test_support_springs.cpp)
 dspile_add_run_test(NAME shellfe_bad_input_np2
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/support/expect_error.py
           ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_parallel.table -- ${DSPILE_MPIEXEC} -np 2 $<TARGET_FILE:shellfe> {input}
-  LABELS shellfe)
+  PROCESSORS 2 LABELS shellfe)

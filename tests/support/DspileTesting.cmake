@@ -5,8 +5,28 @@
 set(DSPILE_MPIEXEC ${MPIEXEC_EXECUTABLE} --oversubscribe)
 set(DSPILE_TEST_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 
+# The suite's shape. Every test declares
+#  - PROCESSORS: how many processes it keeps busy at once (MPI ranks, a spawned or MPMD partner, runs side by side),
+#    so that `ctest -j2` does not put two 2-rank tests on a 2-core machine at the same time (ctest counts a test
+#    with more PROCESSORS than its -j level as taking every slot);
+#  - one of the labels `quick` (the subset that together runs in under 2 minutes: `bash scripts/test.sh -L quick`)
+#    or `slow` (everything else). A test that does not say `quick` is `slow`.
+# dspile_test_shape(name [PROCESSORS n] [LABELS ...]) sets both on a test that exists; the helpers below call it.
+function(dspile_test_shape name)
+  cmake_parse_arguments(S "" "PROCESSORS" "LABELS" ${ARGN})
+  if(S_PROCESSORS AND S_PROCESSORS GREATER 1)
+    set_property(TEST ${name} PROPERTY PROCESSORS ${S_PROCESSORS})
+  endif()
+  set(labels ${S_LABELS})
+  if(NOT "quick" IN_LIST labels AND NOT "slow" IN_LIST labels)
+    list(APPEND labels slow)
+  endif()
+  set_property(TEST ${name} APPEND PROPERTY LABELS ${labels})
+endfunction()
+
 # dspile_add_gtest(NAME name SOURCES a.cpp ... [NP n] [LIBS ...] [LABELS ...])
-# A GoogleTest executable run under mpirun with NP ranks (default 1). MPI is initialised by the shared main.
+# A GoogleTest executable run under mpirun with NP ranks (default 1; PROCESSORS = NP). MPI is initialised by the
+# shared main.
 function(dspile_add_gtest)
   cmake_parse_arguments(T "" "NAME;NP" "SOURCES;LIBS;LABELS" ${ARGN})
   if(NOT T_NP)
@@ -14,16 +34,29 @@ function(dspile_add_gtest)
   endif()
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE dspile_test_support ${T_LIBS})
-  add_test(NAME ${T_NAME} COMMAND ${DSPILE_MPIEXEC} -np ${T_NP} $<TARGET_FILE:${T_NAME}>
-           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(${T_NAME} PROPERTIES ENVIRONMENT "${DSPILE_TEST_ENV}" LABELS "unit;${T_LABELS}")
+  dspile_add_mpi_test(NAME ${T_NAME} TARGET ${T_NAME} NP ${T_NP} LABELS ${T_LABELS})
 endfunction()
 
-# dspile_add_run_test(NAME name COMMAND cmd args... [LABELS ...])
-# A regression test: a script or program that runs lmp / shellfe and checks the result itself.
+# dspile_add_mpi_test(NAME name TARGET exe [NP n] [LABELS ...])
+# A GoogleTest executable that exists already, run under mpirun with NP ranks (default 1; PROCESSORS = NP): for
+# the same unit tests on more ranks.
+function(dspile_add_mpi_test)
+  cmake_parse_arguments(T "" "NAME;TARGET;NP" "LABELS" ${ARGN})
+  if(NOT T_NP)
+    set(T_NP 1)
+  endif()
+  add_test(NAME ${T_NAME} COMMAND ${DSPILE_MPIEXEC} -np ${T_NP} $<TARGET_FILE:${T_TARGET}>
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(${T_NAME} PROPERTIES ENVIRONMENT "${DSPILE_TEST_ENV}")
+  dspile_test_shape(${T_NAME} PROCESSORS ${T_NP} LABELS unit ${T_LABELS})
+endfunction()
+
+# dspile_add_run_test(NAME name COMMAND cmd args... [PROCESSORS n] [LABELS ...])
+# A regression test: a script or program that runs lmp / shellfe and checks the result itself; PROCESSORS (default
+# 1) is the most processes it runs at once.
 # The command sees DSPILE_LMP, DSPILE_SHELLFE, DSPILE_MPIEXEC, DSPILE_SOURCE_DIR, DSPILE_DATA_DIR in its environment.
 function(dspile_add_run_test)
-  cmake_parse_arguments(T "" "NAME" "COMMAND;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "NAME;PROCESSORS" "COMMAND;LABELS" ${ARGN})
   add_test(NAME ${T_NAME} COMMAND ${T_COMMAND} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   string(REPLACE ";" " " mpiexec_str "${DSPILE_MPIEXEC}")
   set(env "${DSPILE_TEST_ENV}"
@@ -34,5 +67,6 @@ function(dspile_add_run_test)
   if(TARGET shellfe)
     list(APPEND env "DSPILE_SHELLFE=$<TARGET_FILE:shellfe>")
   endif()
-  set_tests_properties(${T_NAME} PROPERTIES ENVIRONMENT "${env}" LABELS "regression;${T_LABELS}")
+  set_tests_properties(${T_NAME} PROPERTIES ENVIRONMENT "${env}")
+  dspile_test_shape(${T_NAME} PROCESSORS ${T_PROCESSORS} LABELS regression ${T_LABELS})
 endfunction()
