@@ -24,6 +24,7 @@
 #include <string>
 
 #include "atom.h"
+#include "domain.h"
 #include "error.h"
 #include "modify.h"
 #include "update.h"
@@ -133,14 +134,32 @@ void FixDampingLocal::pre_initial_integrate() {
 
 void FixDampingLocal::pre_final_integrate() { apply_damping(); }
 
+// The velocity whose sign decides is the fluctuation u = v - v_stream(x): in a deforming periodic cell whose
+// velocities carry the affine field (fix servo/periodic, fix deform remap v: Domain::deform_vremap), the
+// streaming velocity is v_stream,k = h_ratelo_k + h_rate_k (x_k - boxlo_k) / L_k, LIGGGHTS' own definition of
+// the box's velocity field. Damping the full v would brake the cell's homogeneous deformation itself (YADE's
+// NewtonIntegrator damps the fluctuation in a periodic cell for the same reason). Rotations carry no affine part.
 void FixDampingLocal::apply_damping() {
   double **f = atom->f;
   double **v = atom->v;
+  double **x = atom->x;
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
+  const bool streaming = domain->deform_vremap != 0;
+  const int stream_bits = domain->deform_groupbit;
+  double rate_per_length[3] = {0.0, 0.0, 0.0};
+  if (streaming)
+    for (int k = 0; k < 3; k++) rate_per_length[k] = domain->h_rate[k] / domain->prd[k];
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    for (int k = 0; k < 3; k++) f[i][k] -= alpha_ * std::fabs(f[i][k]) * sign_of(v[i][k]);
+    if (streaming && (mask[i] & stream_bits)) {
+      for (int k = 0; k < 3; k++) {
+        const double u = v[i][k] - domain->h_ratelo[k] - rate_per_length[k] * (x[i][k] - domain->boxlo[k]);
+        f[i][k] -= alpha_ * std::fabs(f[i][k]) * sign_of(u);
+      }
+    } else {
+      for (int k = 0; k < 3; k++) f[i][k] -= alpha_ * std::fabs(f[i][k]) * sign_of(v[i][k]);
+    }
   }
   if (!torque_flag_) return;
   double **torque = atom->torque;

@@ -3,7 +3,9 @@
 
    Local (non-viscous) damping of the out-of-balance force and moment of every particle in the group, as in
    PFC (Itasca) and Cundall (1987): per component k,
-       F_k <- F_k - alpha * |F_k| * sign(v_k),       M_k <- M_k - alpha * |M_k| * sign(omega_k).
+       F_k <- F_k - alpha * |F_k| * sign(u_k),       M_k <- M_k - alpha * |M_k| * sign(omega_k),
+   u = v minus the box's streaming velocity in a deforming periodic cell whose velocities carry the affine
+   field (fix servo/periodic, fix deform remap v), u = v otherwise.
    Applied in pre_final_integrate, i.e. after every force contribution of the step (pair, post_force fixes such
    as wall/gran, gravity, addforce) has been summed. See doc/fix_damping_local.md.
 ------------------------------------------------------------------------- */
@@ -34,7 +36,7 @@ class FixDampingLocal : public Fix {
   bool damps_torque() const { return torque_flag_; }
 
  private:
-  // Damps f (and torque) of the group's owned atoms against the sign of the velocity present in atom->v.
+  // Damps f (and torque) of the group's owned atoms against the sign of their fluctuation velocity.
   void apply_damping();
 
   double alpha_;      // damping ratio, dimensionless, 0 <= alpha <= 1 (PFC "damp" / paper Table 1: 0.5)

@@ -15,11 +15,20 @@
    the periodic-cell form of PFC's wall servo G = alpha A / (kn N_c dt). With no contacts G is unbounded and the
    rate is maxrate (free compaction).
 
-   Box change (end_of_step, after the step's forces were used): L_k <- L_k (1 + rate_k dt) about the box centre,
-   positions of the group mapped affinely x_k <- c_k + (x_k - c_k) L_new/L_old (like fix deform remap x).
-   With vremap yes (default) Domain's deform_vremap machinery adds the boundary velocity h_rate to atoms that
-   cross a periodic boundary and to ghost images, as fix deform remap v does; contacts across the boundary
-   then see the right relative velocity.
+   Kinematics (YADE's Cell::homoDeform, PFC's periodic space): the group's velocities carry the affine field
+   v_aff,k = rate_k (x_k - c_k) about the box centre c, so every contact, across the periodic boundary too, sees
+   the full relative motion (the shear spring integrates relative velocities: a field missing from v would give
+   affine sliding without friction). Per step of LIGGGHTS' Verlet:
+     initial_integrate (nve/sphere)  x += v dt: the drift carries the affine motion
+     post_integrate (this fix)       box L_k <- L_k (1 + rate_k dt) about c; v_k += rate_k dt v_k (the drift moved
+                                     the atom by v dt, so its affine velocity grows by rate * v dt: this keeps the
+                                     fluctuation u = v - rate (x - c) unchanged and the atoms in step with the box
+                                     to all orders of rate dt)
+     forces, damping                 fix damping/local damps u, not v (Domain's streaming field h_rate, h_ratelo)
+     end_of_step (this fix)          stress -> new rates; v_k += (rate_new - rate_old)_k (x_k - c_k)
+   Domain's deform_vremap machinery (as fix deform remap v) adds the boundary velocity h_rate_k = rate_k L_k to
+   ghost images and to atoms that cross a periodic boundary: there v jumps by the affine field's difference
+   across one period. When the fix goes away (unfix) it takes its field out of the velocities again.
 ------------------------------------------------------------------------- */
 
 #include "fix_servo_periodic.h"
@@ -32,6 +41,8 @@
 #include <vector>
 
 #include "atom.h"
+#include "atom_vec.h"
+#include "comm.h"
 #include "compute.h"
 #include "domain.h"
 #include "error.h"
@@ -67,14 +78,13 @@ FixServoPeriodic::FixServoPeriodic(LAMMPS *lmp, int narg, char **arg)
       gain_kn_(0.0),
       gain_value_(0.0),
       maxrate_(-1.0),
-      vremap_(true),
       volume0_(0.0),
       porosity_(0.0),
       stress_step_(-1),
       pressure_(nullptr) {
   for (int k = 0; k < 3; k++) {
     target_[k] = -1.0;
-    rate_[k] = sigma_[k] = 0.0;
+    rate_[k] = sigma_[k] = carried_[k] = 0.0;
   }
   nevery = 1;
   parse(narg, arg);
@@ -85,6 +95,7 @@ FixServoPeriodic::FixServoPeriodic(LAMMPS *lmp, int narg, char **arg)
 
   box_change_size = 1;
   no_change_box = 1;
+  restart_global = 1;  // the rates carried by the velocities, which a restart file keeps
   scalar_flag = 1;
   vector_flag = 1;
   size_vector = 11;
@@ -104,6 +115,12 @@ FixServoPeriodic::FixServoPeriodic(LAMMPS *lmp, int narg, char **arg)
 }
 
 FixServoPeriodic::~FixServoPeriodic() {
+  // unfix: the velocities give back the affine field, so what follows (another servo, a fixed box) starts from
+  // the fluctuation alone. (At the end of LIGGGHTS the atoms may be gone already.)
+  if (atom && atom->v) {
+    const double zero[3] = {0.0, 0.0, 0.0};
+    set_affine_field(zero);
+  }
   if (modify->find_compute(id_press_.c_str()) >= 0) modify->delete_compute(id_press_.c_str());
   if (domain->deform_vremap && domain->deform_groupbit == groupbit) {
     domain->deform_flag = domain->deform_vremap = 0;
@@ -184,13 +201,10 @@ void FixServoPeriodic::parse(int narg, char **arg) {
       nevery = static_cast<int>(n);
       iarg += 2;
     } else if (strcmp(kw, "vremap") == 0) {
-      if (iarg + 1 >= narg) fail("keyword vremap is missing a value (yes or no)");
-      if (strcmp(arg[iarg + 1], "yes") == 0) vremap_ = true;
-      else if (strcmp(arg[iarg + 1], "no") == 0) vremap_ = false;
-      else fail(std::string("keyword vremap value '") + arg[iarg + 1] + "' (allowed yes or no)");
-      iarg += 2;
+      fail("keyword vremap was removed: the velocities carry the cell's affine field and images always get the "
+           "boundary velocity (doc/fix_servo_periodic.md, Kinematics)");
     } else {
-      fail(std::string("unknown keyword '") + kw + "' (allowed mode target axis rate sigma3 maxrate gain every vremap)");
+      fail(std::string("unknown keyword '") + kw + "' (allowed mode target axis rate sigma3 maxrate gain every)");
     }
   }
   if (mode_ == MODE_NONE) fail("keyword mode is required (mode iso or mode triax)");
@@ -199,8 +213,12 @@ void FixServoPeriodic::parse(int narg, char **arg) {
     if (axis_ < 0) fail("mode triax needs keyword axis (x, y or z)");
     if (!rate_given) fail("mode triax needs keyword rate (axial strain rate in 1/s, negative shortens)");
     if (target_[0] <= 0.0) fail("mode triax needs keyword sigma3 (confining stress in Pa)");
-    if (maxrate_ > 0.0 && std::fabs(axial_rate_) > maxrate_)
-      fail("keyword rate: |rate| must not exceed maxrate");
+    if (maxrate_ > 0.0 && std::fabs(axial_rate_) > maxrate_) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "keyword rate value %g: |rate| must not exceed maxrate %g (1/s)", axial_rate_,
+                    maxrate_);
+      fail(buf);
+    }
   }
   if (maxrate_ <= 0.0) fail("keyword maxrate is required (maximum strain rate of the servo, 1/s)");
   if (gain_mode_ == GAIN_NONE) fail("keyword gain is required (gain auto alpha kn K, or gain value G)");
@@ -208,6 +226,7 @@ void FixServoPeriodic::parse(int narg, char **arg) {
 
 int FixServoPeriodic::setmask() {
   int mask = 0;
+  mask |= POST_INTEGRATE;
   mask |= END_OF_STEP;
   return mask;
 }
@@ -225,32 +244,48 @@ void FixServoPeriodic::init() {
       error->all(FLERR, msg.c_str());
     }
   }
-  if (vremap_) {
-    domain->deform_flag = 1;
-    domain->deform_vremap = 1;
-    domain->deform_groupbit = groupbit;
-  }
+  // Velocities that carry the affine field need the image velocities (LIGGGHTS' comm of ghost velocities)
+  if (!comm->ghost_velocity)
+    error->all(FLERR, "Fix servo/periodic needs ghost velocities: add 'communicate single vel yes' (the contacts "
+                      "with periodic images must see the images' affine velocity)");
+  // Domain::init (run before Modify::init) clears these flags unless a fix of style "deform" exists, and the atom
+  // style keeps a copy of them taken in Atom::init, also before us: set them, then let the atom style copy
+  // them again (AtomVec::init only re-reads Domain's settings), or ghost images would get no box velocity.
+  domain->deform_flag = 1;
+  domain->deform_vremap = 1;
+  domain->deform_groupbit = groupbit;
+  atom->avec->init();
 }
 
 void FixServoPeriodic::setup(int) {
   // A full setup (Modify::init schedules every compute for this step) has the virial of this step; a
   // "run ... pre no" setup may not, then the rates of the last servo step are kept.
+  double rate[3] = {rate_[0], rate_[1], rate_[2]};
   if (update->vflag_global == update->ntimestep) {
     measure_stress();
     update_rates();
+    for (int k = 0; k < 3; k++) rate[k] = rate_[k];
   }
+  set_affine_field(rate);
+  publish_box_velocity();
   update_porosity();
   const bigint next = (update->ntimestep / nevery) * nevery + nevery;
   pressure_->addstep(next);
+}
+
+void FixServoPeriodic::post_integrate() {
+  deform_box();
+  advect_affine_field();
 }
 
 void FixServoPeriodic::end_of_step() {
   if (update->ntimestep % nevery == 0) {
     measure_stress();
     update_rates();
+    set_affine_field(rate_);
+    publish_box_velocity();
     pressure_->addstep(update->ntimestep + nevery);
   }
-  deform_box();
   update_porosity();
 }
 
@@ -309,30 +344,70 @@ void FixServoPeriodic::update_rates() {
   }
 }
 
-void FixServoPeriodic::deform_box() {
-  const double dt = update->dt;
-  double scale[3], centre[3];
+void FixServoPeriodic::set_affine_field(const double new_rate[3]) {
+  double change[3], centre[3];
+  bool any = false;
   for (int k = 0; k < 3; k++) {
-    scale[k] = 1.0 + rate_[k] * dt;
+    change[k] = new_rate[k] - carried_[k];
     centre[k] = 0.5 * (domain->boxlo[k] + domain->boxhi[k]);
-    const double half = 0.5 * domain->prd[k] * scale[k];
-    domain->boxlo[k] = centre[k] - half;
-    domain->boxhi[k] = centre[k] + half;
+    any = any || change[k] != 0.0;
+    carried_[k] = new_rate[k];
   }
+  if (!any) return;
   double **x = atom->x;
+  double **v = atom->v;
   const int *mask = atom->mask;
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    for (int k = 0; k < 3; k++) x[i][k] = centre[k] + (x[i][k] - centre[k]) * scale[k];
+    for (int k = 0; k < 3; k++) v[i][k] += change[k] * (x[i][k] - centre[k]);
+  }
+}
+
+void FixServoPeriodic::deform_box() {
+  const double dt = update->dt;
+  for (int k = 0; k < 3; k++) {
+    const double centre = 0.5 * (domain->boxlo[k] + domain->boxhi[k]);
+    const double half = 0.5 * domain->prd[k] * (1.0 + carried_[k] * dt);
+    domain->boxlo[k] = centre - half;
+    domain->boxhi[k] = centre + half;
   }
   domain->set_global_box();
   domain->set_local_box();
-  if (vremap_) {
-    for (int k = 0; k < 3; k++) {
-      domain->h_rate[k] = rate_[k] * domain->prd[k];  // m/s, rate of change of the box length
-      domain->h_ratelo[k] = -0.5 * domain->h_rate[k];
-    }
+  publish_box_velocity();
+}
+
+void FixServoPeriodic::advect_affine_field() {
+  const double dt = update->dt;
+  double **v = atom->v;
+  const int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    for (int k = 0; k < 3; k++) v[i][k] += carried_[k] * dt * v[i][k];
   }
+}
+
+// Domain's streaming field: image velocity shift h_rate_k = rate_k L_k (LIGGGHTS' comm and pbc add it) and the
+// affine velocity at the low face h_ratelo_k = -h_rate_k / 2 (the cell deforms about its centre); fix
+// damping/local reads both to damp only the fluctuation.
+void FixServoPeriodic::publish_box_velocity() {
+  for (int k = 0; k < 3; k++) {
+    domain->h_rate[k] = carried_[k] * domain->prd[k];
+    domain->h_ratelo[k] = -0.5 * domain->h_rate[k];
+  }
+}
+
+// Restart: the rates whose affine field the stored velocities carry (a fix with the same ID takes them over).
+void FixServoPeriodic::write_restart(FILE *fp) {
+  if (comm->me != 0) return;
+  const double list[3] = {carried_[0], carried_[1], carried_[2]};
+  const int n = 3 * sizeof(double);
+  fwrite(&n, sizeof(int), 1, fp);
+  fwrite(list, sizeof(double), 3, fp);
+}
+
+void FixServoPeriodic::restart(char *buf) {
+  const double *list = reinterpret_cast<const double *>(buf);
+  for (int k = 0; k < 3; k++) carried_[k] = rate_[k] = list[k];
 }
 
 void FixServoPeriodic::update_porosity() {
