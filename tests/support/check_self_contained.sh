@@ -11,9 +11,9 @@ top=${1:-${DSPILE_SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}}
 cd "$top"
 
 # The patterns are spelled in pieces so that this file does not match itself: a relative path into the folder
-# (../shared, ../../../shared), the same built with os.path.join('..', 'shared'), the old CMake/environment
-# variable, the folder's absolute path on the machine this project was first written on, and its reference sheet
-# cited by its file name alone (upper case; the project's own page is doc/reference.md).
+# (dot-dot, slash, its name; at any depth), the same built with os.path.join of '..' and its name, the old
+# CMake/environment variable, the folder's absolute path on the machine this project was first written on, and its
+# reference sheet cited by its file name alone (upper case; the project's own page is doc/reference.md).
 dots='\.\.'
 name='shared'
 pattern="${dots}/+${name}\\b|${dots}['\"] *, *['\"]${name}['\"]|DSPILE_SHARED""_DIR|/work/${name}/|\\bREFER""ENCE\\.md"
