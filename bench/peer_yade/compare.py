@@ -52,10 +52,12 @@ def load(path):
     return {k: [v[i] for i in order] for k, v in d.items()}
 
 
-def interp(xs, ys, x):
-    """linear interpolation; None outside [xs[0], xs[-1]] (no extrapolation)"""
-    if not xs or x < xs[0] - 1e-9 or x > xs[-1] + 1e-9:
+def interp(xs, ys, x, tol=1e-9):
+    """linear interpolation; the end values up to tol beyond the ends; None further out"""
+    if not xs or x < xs[0] - tol or x > xs[-1] + tol:
         return None
+    if x >= xs[-1]:
+        return ys[-1]
     for i in range(1, len(xs)):
         if xs[i] >= x:
             x0, x1 = xs[i - 1], xs[i]
@@ -75,14 +77,21 @@ def stats(v):
     return m, math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1))
 
 
+def end_tol(eps_max):
+    """how far short of a strain a curve may end and still give its value there: in.triaxial's last row can be up
+    to one output interval (1/300 of the run) before eps_end"""
+    return 0.005 * eps_max
+
+
 def measures(d, eps_max):
     """per-curve numbers: peak angle and its strain, angle and eps_v at STRAINS"""
     i = max(range(len(d['phi'])), key=lambda k: d['phi'][k])
     out = {'phi_peak_deg': d['phi'][i], 'eps_at_peak_pct': d['eps_a'][i]}
+    tol = end_tol(eps_max)
     for e in STRAINS:
-        if e <= eps_max + 1e-6:
-            out['phi_%g_deg' % e] = interp(d['eps_a'], d['phi'], e)
-            out['eps_v_%g_pct' % e] = interp(d['eps_a'], d['eps_v'], e)
+        if e <= eps_max + tol:
+            out['phi_%g_deg' % e] = interp(d['eps_a'], d['phi'], e, tol)
+            out['eps_v_%g_pct' % e] = interp(d['eps_a'], d['eps_v'], e, tol)
     return out
 
 
@@ -144,7 +153,8 @@ def main(argv):
             r['diff_of_means'], '-' if r['sigma_p'] is None else '%.2f' % (2 * r['sigma_p']),
             'n/a' if r['agree_2sigma'] is None else ('yes' if r['agree_2sigma'] else '**no**'),
             ' '.join('%+.2f' % v for v in r['paired_diff'])))
-    at_end = [c + ' ' + s for c in CODES for s in pairs if meas[c][s]['eps_at_peak_pct'] >= eps_max - 1e-6]
+    at_end = [c + ' ' + s for c in CODES for s in pairs
+              if meas[c][s]['eps_at_peak_pct'] >= data[c][s]['eps_a'][-1] - 1e-9]
     if at_end:
         lines += ['', 'NOTE: the peak is at the end of the common strain range for %s: the curve still rises there, '
                   'so the "peak" is only a lower bound.' % ', '.join(at_end)]

@@ -61,7 +61,17 @@ RUNDIR="$(cd "$RUNDIR" && pwd)"
 echo "run_peer.sh: N=$N EPS_END=$EPS_END ERATE=$ERATE seeds: $SEEDS -> $RUNDIR"
 echo "  LIGGGHTS: $LMP ($(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo '?'), binary of $(date -r "$LMP" '+%F %T'))"
 echo "  YADE: $("$YADE" --version 2>/dev/null | grep -m1 -i 'yade version' || echo "$YADE")"
+newer=$(find "$ROOT/liggghts_src" -type f -newer "$LMP" 2>/dev/null | head -3 | tr '\n' ' ')
+[[ -z "$newer" ]] || echo "  WARNING: sources newer than $LMP (not rebuilt?): $newer"
 T0=$SECONDS
+{
+  [[ -z "$newer" ]] || echo "WARNING: sources newer than the LIGGGHTS binary: $newer"
+  echo "run_peer.sh started $(date '+%F %T') on $(hostname), $(nproc) cores"
+  echo "N=$N EPS_END=$EPS_END ERATE=$ERATE SEEDS=$SEEDS LMP_VARS=$LMP_VARS YADE_ARGS=$YADE_ARGS"
+  echo "LIGGGHTS: $LMP, binary of $(date -r "$LMP" '+%F %T'), md5 $(md5sum < "$LMP" | cut -c1-32)"
+  echo "source: $(git -C "$ROOT" rev-parse HEAD 2>/dev/null || echo '?')$(git -C "$ROOT" diff --quiet HEAD -- liggghts_src inputs 2>/dev/null || echo ' (liggghts_src or inputs modified)')"
+  echo "YADE: $("$YADE" --version 2>/dev/null | grep -m1 -i 'yade version' || echo "$YADE")"
+} >> "$RUNDIR/run_info.txt"
 
 for S in $SEEDS; do
   D="$RUNDIR/seed_$S"
@@ -88,9 +98,10 @@ for S in $SEEDS; do
     rm -f "$D/yade/done"
     echo "[seed $S] YADE (1 thread) ..."
     t=$SECONDS
-    # shellcheck disable=SC2086
+    : > "$D/yade/log.txt"    # exists before tail follows it
+    # shellcheck disable=SC2086  # YADE_ARGS: options, split on purpose
     "$YADE" -n -j1 -x "$HERE/triaxial_yade.py" "$D/ours/packing.data" "$D/yade/triaxial.csv" \
-        --eps-end "$EPS_END" --erate "$ERATE" --progress-pct 5 $YADE_ARGS > "$D/yade/log.txt" 2>&1 &
+        --eps-end "$EPS_END" --erate "$ERATE" --progress-pct 5 $YADE_ARGS >> "$D/yade/log.txt" 2>&1 &
     ypid=$!
     # progress: the stage lines and every 5 % of the shearing, from the log
     tail -n +1 -f --pid=$ypid "$D/yade/log.txt" 2>/dev/null | grep --line-buffered '^\[triaxial_yade\]' | \
@@ -106,4 +117,5 @@ for S in $SEEDS; do
 done
 
 "$PY" "$HERE/compare.py" "$RUNDIR" --label "N $N, to $EPS_END, erate $ERATE"
+echo "run_peer.sh finished $(date '+%F %T'), $((SECONDS - T0)) s" >> "$RUNDIR/run_info.txt"
 echo "run_peer.sh: all done in $((SECONDS - T0)) s ($RUNDIR)"

@@ -6,7 +6,9 @@
 # PACKING.data: the confined specimen in.triaxial writes (${out}/packing.data, LIGGGHTS write_data, read by
 # packing_to_yade.py). OUT.csv: the same columns and sign conventions as in.triaxial's triaxial.csv
 # (compression positive; eps_a_pct = -100 (Lz/Lz0 - 1), eps_v_pct = -100 (V/V0 - 1): contraction positive).
-# OUT.json (next to OUT.csv): the start-up numbers (stress of the packing as read, after settling), timings.
+# The step column counts the shearing steps (in.triaxial's counts LIGGGHTS' steps from the start of the run).
+# OUT.json (next to OUT.csv): the start-up numbers (stress of the packing as read, after settling), timings;
+# written after each stage, so a run that stops keeps what it had.
 # `--help` lists every option. README.md (this folder) states the law mapping and what differs.
 #
 # Stages:
@@ -64,7 +66,8 @@ ap.add_argument('--r50', type=float, default=None,
                      'inputs/data/toyoura_psd_x12.vars, else the mass-median radius of the packing')
 ap.add_argument('--progress-pct', type=float, default=1.0, help='progress line every this %% of the shearing (1)')
 ap.add_argument('--diag', action='store_true',
-                help='with each progress line: share of contacts sliding and at the rolling limit, mean |M| / limit')
+                help='with each progress line: shares of the contacts sliding and at the rolling limit, and a check '
+                     'that every contact carries our stiffnesses')
 ap.add_argument('--timing', action='store_true', help='print YADE\'s per-engine timing table at the end')
 ap.add_argument('--no-settle', dest='settle', action='store_false', help='shear at once (no settling stage)')
 ap.add_argument('--settle-max-steps', type=int, default=200000, help='step budget of the settling, default 2e5')
@@ -283,9 +286,19 @@ fixer.dead = False
 log('stage 0 (the packing as read, %d contacts, coordination %.3f, no motion): stress xx yy zz = '
     '%.3f %.3f %.3f kPa, mean %.3f kPa with our per-contact kn (YADE\'s own radius rule: mean %.3f kPa)' %
     (nc0, 2.0 * nc0 / N, s_ours[0], s_ours[1], s_ours[2], sum(s_ours) / 3, sum(s_native) / 3))
-summary['stage0'] = {'contacts': nc0, 'interactions_incl_potential': summary_nall0, 'coordination': 2.0 * nc0 / N, 'porosity': porosity(),
+summary['stage0'] = {'contacts': nc0, 'interactions_incl_potential': summary_nall0, 'coordination': 2.0 * nc0 / N,
+                     'porosity': porosity(),
                      'stress_kPa_ours_law': s_ours, 'mean_kPa_ours_law': sum(s_ours) / 3,
                      'stress_kPa_yade_rule': s_native, 'mean_kPa_yade_rule': sum(s_native) / 3}
+
+
+def write_summary():
+    summary['wall_total_s'] = time.time() - wall0
+    with open(os.path.splitext(args.out_csv)[0] + '.json', 'w') as f:
+        json.dump(summary, f, indent=1)
+
+
+write_summary()
 
 
 def run_timed(n):
@@ -316,6 +329,7 @@ if args.settle:
     summary['settle'] = {'converged': done, 'steps': steps, 'wall_s': t_settle, 'stress_kPa': list(last_sigma),
                          'porosity': porosity(), 'coordination': coordination(),
                          'ke_per_particle_J': fluct_ke_per_particle()}
+    write_summary()
 
 # ---------------- stage 2: shearing ----------------
 shear_steps = int(round(-math.log(1.0 - args.eps_end) / args.erate / args.dt))
@@ -345,13 +359,12 @@ def row(step):
 log('shearing: %d steps to %.1f %% axial strain at %g 1/s, output every %d steps' %
     (shear_steps, 100 * args.eps_end, args.erate, every_out))
 row(0)
-t_shear, done_steps, chunk_times = 0.0, 0, []
+t_shear, done_steps = 0.0, 0
 next_print = max(1, int(shear_steps * args.progress_pct / 100.0))
 while done_steps < shear_steps:
     n = min(every_out, shear_steps - done_steps)
     dtw = run_timed(n)
     t_shear += dtw
-    chunk_times.append((n, dtw))
     done_steps += n
     ea, ratio, phi, ev = row(done_steps)
     if done_steps >= next_print or done_steps == shear_steps:
@@ -370,9 +383,7 @@ if args.timing:
 summary['shear'] = {'steps': shear_steps, 'wall_s': t_shear, 's_per_1000_steps': 1000.0 * t_shear / shear_steps,
                     'contacts_given_our_law': n_fixed[0], 'final_row': {'eps_a_pct': ea, 'stress_ratio': ratio,
                                                                          'phi_mob_deg': phi, 'eps_v_pct': ev}}
-summary['wall_total_s'] = time.time() - wall0
-with open(os.path.splitext(args.out_csv)[0] + '.json', 'w') as f:
-    json.dump(summary, f, indent=1)
+write_summary()
 log('done: %s, %.1f s wall (shearing %.2f s per 1000 steps)' % (args.out_csv, summary['wall_total_s'],
                                                                  summary['shear']['s_per_1000_steps']))
 O.exitNoBacktrace() if hasattr(O, 'exitNoBacktrace') else sys.exit(0)
