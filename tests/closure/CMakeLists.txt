@@ -9,13 +9,13 @@ dspile_add_run_test(NAME closure_bad_data
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/support/expect_error.py
           ${CMAKE_CURRENT_SOURCE_DIR}/bad_data.table --
           $<TARGET_FILE:dspile-closure> check-data --setup ${CMAKE_CURRENT_SOURCE_DIR}/fake_triaxial.cfg --data {input}
-  LABELS closure)
+  LABELS closure quick)
 dspile_add_run_test(NAME closure_bad_setup
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/support/expect_error.py
           ${CMAKE_CURRENT_SOURCE_DIR}/bad_setup.table --
           $<TARGET_FILE:dspile-closure> check-data --setup {input}
           --data ${DSPILE_DATA_DIR}/toyoura_triaxial_49kPa_dense.csv
-  LABELS closure)
+  LABELS closure quick)
 
 # The tool's logic against a closed-form stand-in model with known effect signatures (fake_lmp.py): undeclared
 # effect recovered, control, out-of-catalog effect, cache reuse and invalidation.

@@ -1,7 +1,7 @@
 # Tests of the rrlinear contact model (normal_model_rrlinear.h, rolling_model_rrlinear.h):
 # unit tests in-process against analytical values and LIGGGHTS' own hooke/stiffness + epsd2, and the
 # bad-input table run out of process.
-dspile_add_gtest(NAME contact_rrlinear SOURCES test_rrlinear.cpp LABELS contact)
+dspile_add_gtest(NAME contact_rrlinear SOURCES test_rrlinear.cpp LABELS contact quick)
 target_compile_definitions(contact_rrlinear PRIVATE
   DSPILE_CONTACT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_compile_options(contact_rrlinear PRIVATE -Wno-deprecated-declarations -Wno-register)
@@ -11,7 +11,7 @@ dspile_add_run_test(NAME contact_rrlinear_bad_input
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/support/expect_error.py
           ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.table --
           bash ${CMAKE_CURRENT_SOURCE_DIR}/run_lmp_ascii.sh $<TARGET_FILE:lmp> {input}
-  LABELS contact)
+  LABELS contact quick)
 
 # 1 vs 2 MPI ranks, contacts across processor boundaries (check_ranks.py).
 dspile_add_run_test(NAME contact_rrlinear_ranks

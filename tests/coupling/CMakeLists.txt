@@ -7,7 +7,7 @@ target_link_libraries(dspile_mock_partner PUBLIC dspile_coupling)
 add_executable(dspile-mock-structure mock_structure_main.cpp)
 target_link_libraries(dspile-mock-structure PRIVATE dspile_mock_partner)
 
-dspile_add_gtest(NAME coupling_protocol SOURCES test_protocol.cpp LIBS dspile_mock_partner LABELS coupling)
+dspile_add_gtest(NAME coupling_protocol SOURCES test_protocol.cpp LIBS dspile_mock_partner LABELS coupling quick)
 dspile_add_gtest(NAME coupling_fix_shell_couple SOURCES test_fix_shell_couple.cpp NP 2 LIBS dspile_mock_partner LABELS coupling)
 dspile_add_run_test(NAME coupling_spawn_mpmd_errors
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_coupled_cases.py $<TARGET_FILE:dspile-mock-structure>
@@ -16,7 +16,7 @@ dspile_add_run_test(NAME coupling_spawn_mpmd_errors
 dspile_add_run_test(NAME coupling_restart
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_restart_cases.py $<TARGET_FILE:dspile-mock-structure>
   PROCESSORS 3 LABELS coupling)
-dspile_add_gtest(NAME coupling_intercomm SOURCES test_intercomm.cpp NP 2 LIBS dspile_mock_partner LABELS coupling)
+dspile_add_gtest(NAME coupling_intercomm SOURCES test_intercomm.cpp NP 2 LIBS dspile_mock_partner LABELS coupling quick)
 dspile_add_run_test(NAME coupling_bad_input
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/support/expect_error.py ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.table
           -- ${DSPILE_MPIEXEC} -np 1 $<TARGET_FILE:lmp> -in {input} -var mock $<TARGET_FILE:dspile-mock-structure>
@@ -26,9 +26,9 @@ dspile_add_run_test(NAME coupling_bad_input
 if(TARGET shellfe_lib)
   dspile_add_gtest(NAME coupling_shellfe_partner SOURCES test_shellfe_partner.cpp LIBS shellfe_partner LABELS coupling)
   dspile_add_gtest(NAME coupling_partner_restart SOURCES test_partner_restart.cpp
-                   LIBS shellfe_partner dspile_mock_partner LABELS coupling)
+                   LIBS shellfe_partner dspile_mock_partner LABELS coupling quick)
   dspile_add_run_test(NAME coupling_shellfe_partner_mode
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_shellfe_partner_cases.py PROCESSORS 3 LABELS coupling)
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_shellfe_partner_cases.py PROCESSORS 3 LABELS coupling quick)
   dspile_add_run_test(NAME coupling_hload_shell
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_hload_shell.py 1000 0.003 2 PROCESSORS 3 LABELS coupling)
   dspile_add_run_test(NAME coupling_hload_ranks

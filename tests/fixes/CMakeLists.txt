@@ -4,10 +4,10 @@ target_link_libraries(dspile_test_fixes PUBLIC dspile_test_support)
 target_include_directories(dspile_test_fixes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(dspile_test_fixes PRIVATE -Wno-deprecated-declarations -Wno-register)
 
-dspile_add_gtest(NAME fixes_damping_local SOURCES test_damping_local.cpp LIBS dspile_test_fixes LABELS fixes)
-dspile_add_gtest(NAME fixes_measure_sphere SOURCES test_measure_sphere.cpp LIBS dspile_test_fixes LABELS fixes)
+dspile_add_gtest(NAME fixes_damping_local SOURCES test_damping_local.cpp LIBS dspile_test_fixes LABELS fixes quick)
+dspile_add_gtest(NAME fixes_measure_sphere SOURCES test_measure_sphere.cpp LIBS dspile_test_fixes LABELS fixes quick)
 # the same executable on 2 ranks (domain decomposition, ghost atoms, reverse communication)
-dspile_add_mpi_test(NAME fixes_measure_sphere_np2 TARGET fixes_measure_sphere NP 2 LABELS fixes)
+dspile_add_mpi_test(NAME fixes_measure_sphere_np2 TARGET fixes_measure_sphere NP 2 LABELS fixes quick)
 dspile_add_gtest(NAME fixes_servo_periodic SOURCES test_servo_periodic.cpp LIBS dspile_test_fixes LABELS fixes)
 
 # Bad input for damping/local, servo/periodic, measure/sphere: each case must stop lmp with an ERROR naming the

@@ -17,24 +17,24 @@ function(shellfe_add_gtest)
   dspile_test_shape(${T_NAME} PROCESSORS ${T_NP} LABELS unit shellfe ${T_LABELS})
 endfunction()
 
-shellfe_add_gtest(NAME shellfe_linear SOURCES test_linear_benchmarks.cpp)
-shellfe_add_gtest(NAME shellfe_element SOURCES test_element.cpp)
-shellfe_add_gtest(NAME shellfe_nonlinear SOURCES test_nonlinear.cpp)
-shellfe_add_gtest(NAME shellfe_dynamic SOURCES test_dynamic.cpp)
+shellfe_add_gtest(NAME shellfe_linear SOURCES test_linear_benchmarks.cpp LABELS quick)
+shellfe_add_gtest(NAME shellfe_element SOURCES test_element.cpp LABELS quick)
+shellfe_add_gtest(NAME shellfe_nonlinear SOURCES test_nonlinear.cpp LABELS quick)
+shellfe_add_gtest(NAME shellfe_dynamic SOURCES test_dynamic.cpp LABELS quick)
 foreach(np 1 2 4)
-  shellfe_add_gtest(NAME shellfe_parallel_np${np} SOURCES test_parallel.cpp NP ${np})
+  shellfe_add_gtest(NAME shellfe_parallel_np${np} SOURCES test_parallel.cpp NP ${np} LABELS quick)
 endforeach()
 
 # executable runs: input file, pressure load, VTK/PVD/CSV output, 1 vs 2 ranks
 dspile_add_run_test(NAME shellfe_run_checks
-  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_shellfe_checks.py PROCESSORS 2 LABELS shellfe)
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_shellfe_checks.py PROCESSORS 2 LABELS shellfe quick)
 # bad input: each case must stop with a clear ERROR and a non-zero exit, never hang
 dspile_add_run_test(NAME shellfe_bad_input
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/support/expect_error.py
-          ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.table -- $<TARGET_FILE:shellfe> {input} LABELS shellfe)
-shellfe_add_gtest(NAME shellfe_api SOURCES test_api.cpp)
-shellfe_add_gtest(NAME shellfe_support_springs SOURCES test_support_springs.cpp)
+          ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.table -- $<TARGET_FILE:shellfe> {input} LABELS shellfe quick)
+shellfe_add_gtest(NAME shellfe_api SOURCES test_api.cpp LABELS quick)
+shellfe_add_gtest(NAME shellfe_support_springs SOURCES test_support_springs.cpp LABELS quick)
 dspile_add_run_test(NAME shellfe_bad_input_np2
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/support/expect_error.py
           ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_parallel.table -- ${DSPILE_MPIEXEC} -np 2 $<TARGET_FILE:shellfe> {input}
-  PROCESSORS 2 LABELS shellfe)
+  PROCESSORS 2 LABELS shellfe quick)
