@@ -70,7 +70,10 @@ def main():
         residuals.append(s['residual_phi_deg'])
         sr_curves.append(on_grid(eps, sr, grid))
         ev_curves.append(on_grid(eps, ev, grid))
-        rows_md.append(f"| {os.path.basename(os.path.normpath(d))} | {porosity_at_start(rows):.4f} | "
+        name = os.path.basename(os.path.normpath(d))
+        if name == 'ours':  # bench/peer_yade/run_peer.sh layout: seed_<S>/ours
+            name = os.path.basename(os.path.dirname(os.path.normpath(d)))
+        rows_md.append(f"| {name} | {porosity_at_start(rows):.4f} | "
                        f"{s['peak_phi_deg']:.2f} | {s['peak_eps_pct']:.2f} | {s['residual_phi_deg']:.2f} "
                        f"(to {s['max_eps_pct']:.1f} %) | {ev[-1]:.2f} |")
 

@@ -6,6 +6,27 @@
 
 #include "closure_error.h"
 
+namespace {
+
+// Two-sided Student-t quantile with nu degrees of freedom at the confidence of the normal quantile z:
+// exact for nu = 1 and 2, the Cornish-Fisher expansion in 1/nu (to third order; within 1 % for nu >= 3 at
+// z <= 3) beyond. Abramowitz & Stegun 26.7.5 and 26.7.3-4.
+double student_t_like_normal(double z, int nu) {
+  const double p = std::erfc(z / std::sqrt(2.0)) / 2.0;  // one-sided tail of the normal at z
+  if (nu <= 0) return INFINITY;
+  if (nu == 1) return std::tan(M_PI * (0.5 - p));
+  if (nu == 2) {
+    const double a = 1.0 - 2.0 * p;
+    return a * std::sqrt(2.0 / (1.0 - a * a));
+  }
+  const double n = nu, z3 = z * z * z, z5 = z3 * z * z, z7 = z5 * z * z;
+  return z + (z3 + z) / (4 * n) + (5 * z5 + 16 * z3 + 3 * z) / (96 * n * n) +
+         (3 * z7 + 19 * z5 + 17 * z3 - 15 * z) / (384 * n * n * n);
+}
+
+}  // namespace
+
+
 namespace closure {
 namespace {
 
@@ -180,7 +201,11 @@ ClosureResult ClosureAnalysis::run() {
     return res;
   };
   std::vector<size_t> top;
-  const double zs = setup_.search.strength_z;
+  // The packing-equivalent strength is a scale estimated from K packings (K - 1 degrees of freedom), so the
+  // guard "|strength| > z x s_pack" takes the Student-t quantile with the normal z's two-sided confidence
+  // (z = 2: 95.4 %; K = 3 gives 4.53, K = 5 gives 2.87): with K = 3 a single unseen packing otherwise passes
+  // for an effect (measured: 300 particles, a no-effect control "explained" by rolling friction at 3.9 s_pack).
+  const double zs = student_t_like_normal(setup_.search.strength_z, static_cast<int>(setup_.search.seeds.size()) - 1);
   for (size_t i = 0; i < res.candidates.size() && top.size() < 2; ++i)
     if (res.candidates[i].delta_ic < 0.0 && res.candidates[i].signature_snr >= setup_.search.signature_snr_min &&
         std::abs(res.candidates[i].s_lin) > zs * std::max(res.candidates[i].s_pack, res.candidates[i].s_std))
