@@ -56,12 +56,14 @@ def main():
     ap.add_argument('--label', required=True)
     ap.add_argument('--out', required=True)
     ap.add_argument('--measured')
+    ap.add_argument('--separate', action='store_true',
+                    help='runs of different models: one labelled curve each, no mean or band')
     args = ap.parse_args()
 
     rows_md = ['| packing | porosity at start | peak angle [deg] | strain at peak [%] | large-strain angle [deg] '
                '(last fifth) | eps_v at end [%] |', '|---|---|---|---|---|---|']
     grid = [0.05 * i for i in range(1, 601)]
-    sr_curves, ev_curves, peaks, residuals = [], [], [], []
+    sr_curves, ev_curves, peaks, residuals, names = [], [], [], [], []
     for d in args.runs:
         rows = read_csv(os.path.join(d, 'triaxial.csv'))
         eps, sr, ev = col(rows, 'eps_a_pct'), col(rows, 'stress_ratio'), col(rows, 'eps_v_pct')
@@ -73,6 +75,7 @@ def main():
         name = os.path.basename(os.path.normpath(d))
         if name == 'ours':  # bench/peer_yade/run_peer.sh layout: seed_<S>/ours
             name = os.path.basename(os.path.dirname(os.path.normpath(d)))
+        names.append(f'{name} (porosity {porosity_at_start(rows):.3f})')
         rows_md.append(f"| {name} | {porosity_at_start(rows):.4f} | "
                        f"{s['peak_phi_deg']:.2f} | {s['peak_eps_pct']:.2f} | {s['residual_phi_deg']:.2f} "
                        f"(to {s['max_eps_pct']:.1f} %) | {ev[-1]:.2f} |")
@@ -81,11 +84,16 @@ def main():
         return (statistics.mean(v), statistics.stdev(v) if len(v) > 1 else 0.0)
     pm, ps = ms(peaks)
     rm, rs = ms(residuals)
-    rows_md.append(f'| mean +- 2 sigma | | {pm:.2f} +- {2 * ps:.2f} | | {rm:.2f} +- {2 * rs:.2f} | |')
+    if not args.separate:
+        rows_md.append(f'| mean +- 2 sigma | | {pm:.2f} +- {2 * ps:.2f} | | {rm:.2f} +- {2 * rs:.2f} | |')
     rows_md.append(f'| paper (PFC 6) | | {PAPER_PEAK_DEG:.0f} | | {PAPER_RESIDUAL_DEG:.0f} | |')
 
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(6.5, 7.5), sharex=True)
     for curves, ax in ((sr_curves, a1), (ev_curves, a2)):
+        if args.separate:
+            for c, name in zip(curves, names):
+                ax.plot(grid, c, lw=1.2, label=name)
+            continue
         for c in curves:
             ax.plot(grid, c, color='b', lw=0.5, alpha=0.4)
         m, lo, hi = mean_band(curves)
@@ -104,8 +112,9 @@ def main():
         r = (1 + math.sin(math.radians(phi))) / (1 - math.sin(math.radians(phi)))
         a1.axhline(r, color='r', ls=ls, lw=0.9, label=f'{name} {phi:.0f} deg (PFC 6)')
     a1.set_ylabel('stress ratio  $\\sigma_1/\\sigma_3$')
-    a1.set_title(f'{args.label}: peak {pm:.1f} $\\pm$ {2 * ps:.1f}$^\\circ$, large-strain {rm:.1f}$^\\circ$',
-                 fontsize=10)
+    title = args.label if args.separate else (f'{args.label}: peak {pm:.1f} $\\pm$ {2 * ps:.1f}$^\\circ$, '
+                                              f'large-strain {rm:.1f}$^\\circ$')
+    a1.set_title(title, fontsize=10)
     a1.legend(fontsize=7)
     a1.grid(alpha=0.3)
     a2.set_xlabel('axial strain  [%]')
