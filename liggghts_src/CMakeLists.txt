@@ -1,4 +1,4 @@
-# The LIGGGHTS add-on: dspile's contact models, fixes and computes, compiled against Debian's libliggghts,
+# The LIGGGHTS add-on: dspile's contact models, fixes, computes and commands, compiled against Debian's libliggghts,
 # and `lmp`, the LIGGGHTS executable with them registered at run time.
 include(${PROJECT_SOURCE_DIR}/cmake/GenerateLiggghtsStyles.cmake)
 set(DSPILE_STYLE_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
@@ -9,18 +9,21 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_S
 file(GLOB DSPILE_LIGGGHTS_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/fixes/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/computes/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/models/*.cpp)
 
 add_library(dspile_liggghts STATIC
   register_contact_styles.cpp
   register_fix_styles.cpp
   register_coupling_styles.cpp
+  register_command_styles.cpp
   ${DSPILE_LIGGGHTS_SOURCES})
 target_include_directories(dspile_liggghts PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_CURRENT_SOURCE_DIR}/models
   ${CMAKE_CURRENT_SOURCE_DIR}/fixes
   ${CMAKE_CURRENT_SOURCE_DIR}/computes
+  ${CMAKE_CURRENT_SOURCE_DIR}/commands
   ${DSPILE_STYLE_DIR}            # before the system headers: our generated style_*.h
   ${LIGGGHTS_INCLUDE_DIR})
 target_link_libraries(dspile_liggghts PUBLIC ${LIGGGHTS_LIBRARY} MPI::MPI_CXX)
