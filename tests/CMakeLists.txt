@@ -2,6 +2,7 @@
 # all registered with CTest. Each subfolder belongs to one part of the code:
 #   contact/   rrlinear contact model          fixes/    damping, servo cell, measurement sphere
 #   shellfe/   shell FE benchmarks             triaxial/ density and triaxial regression runs
+#   inputs/    the inputs' variable tables (check_variables) and their bad values
 include(${CMAKE_CURRENT_SOURCE_DIR}/support/DspileTesting.cmake)
 
 # The repository is self-contained: no tracked file outside results/ reads or names the folder that used to sit
@@ -14,7 +15,7 @@ add_library(dspile_test_support STATIC support/mpi_gtest_main.cpp support/lammps
 target_include_directories(dspile_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(dspile_test_support PUBLIC dspile_liggghts GTest::gtest)
 
-foreach(sub contact fixes shellfe triaxial coupling reliability closure)
+foreach(sub contact fixes shellfe triaxial coupling reliability closure inputs)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()
