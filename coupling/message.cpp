@@ -89,6 +89,14 @@ ShellMesh decode_mesh(const Message &m) {
                         ", DEM side needs SI (code " + std::to_string(kUnitsSI) + ")");
   const std::int64_t nn = m.ints[2], ne = m.ints[3], np = m.ints[4], ns = m.ints[5];
   if (nn < 0 || ne < 0 || np < 0 || ns < 0) throw CouplingError("malformed Mesh message: negative counts");
+  // Each count is bounded by what was sent before the sizes are computed from them: counts near 2^62 would make
+  // 7 + nn + 5 ne + np wrap around to the sizes sent and the decoding read far past the message.
+  const auto n_sent = static_cast<std::int64_t>(m.ints.size());
+  if (nn > n_sent || ne > n_sent || np > n_sent || ns > static_cast<std::int64_t>(m.text.size()))
+    throw CouplingError("malformed Mesh message: counts " + std::to_string(nn) + " nodes, " + std::to_string(ne) +
+                        " elements, " + std::to_string(np) + " plates, " + std::to_string(ns) +
+                        " reaction sets do not fit a message of " + std::to_string(m.ints.size()) + " integers and " +
+                        std::to_string(m.text.size()) + " characters of names");
   const std::size_t need_ints = 7 + nn + 4 * ne + ne + np;
   const std::size_t need_reals = 3 * nn + np;
   if (m.ints.size() != need_ints || m.reals.size() != need_reals)

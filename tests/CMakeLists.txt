@@ -3,6 +3,8 @@
 #   contact/   rrlinear contact model          fixes/    damping, servo cell, measurement sphere
 #   shellfe/   shell FE benchmarks             triaxial/ density and triaxial regression runs
 #   inputs/    the inputs' variable tables (check_variables) and their bad values
+#   fuzz/      mutation fuzzing of the readers (shellfe input and mesh, closure set-up and data, variable tables,
+#              coupling messages) and of the programs
 include(${CMAKE_CURRENT_SOURCE_DIR}/support/DspileTesting.cmake)
 
 # The repository is self-contained: no tracked file outside results/ reads or names the folder that used to sit
@@ -15,7 +17,7 @@ add_library(dspile_test_support STATIC support/mpi_gtest_main.cpp support/lammps
 target_include_directories(dspile_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(dspile_test_support PUBLIC dspile_liggghts GTest::gtest)
 
-foreach(sub contact fixes shellfe triaxial coupling reliability closure inputs)
+foreach(sub contact fixes shellfe triaxial coupling reliability closure inputs fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <regex>
 #include <sstream>
 
 #include "closure_error.h"
@@ -126,13 +125,15 @@ std::map<std::string, std::string> declared_units(const CsvTable& t) {
       throw ClosureError(t.file + ": the '# columns:' units header lists " + std::to_string(parts.size()) +
                          " columns separated by ';', the table has " + std::to_string(t.columns.size()));
     std::map<std::string, std::string> units;
-    static const std::regex unit_re("\\[([^\\]]*)\\]");
     for (size_t i = 0; i < parts.size(); ++i) {
-      std::smatch m;
-      if (!std::regex_search(parts[i], m, unit_re))
+      // the first "[...]" of the part (found by hand: std::regex recurses per character and overflows the stack
+      // on a long part)
+      const size_t a = parts[i].find('[');
+      const size_t b = a == std::string::npos ? a : parts[i].find(']', a + 1);
+      if (b == std::string::npos)
         throw ClosureError(t.file + ": the '# columns:' units header gives no [unit] for column " +
                            std::to_string(i + 1) + " ('" + t.columns[i] + "'): '" + trim(parts[i]) + "'");
-      units[t.columns[i]] = trim(m[1].str());
+      units[t.columns[i]] = trim(parts[i].substr(a + 1, b - a - 1));
     }
     return units;
   }

@@ -1,21 +1,54 @@
 #include "measured_data.h"
 
 #include <cmath>
-#include <regex>
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
 
 #include "closure_error.h"
 
 namespace closure {
 namespace {
 
-// "<label> +-VALUE" anywhere in the comments (e.g. "stress ratio +-0.05").
+// "<label> +-VALUE" anywhere in the comments (e.g. "stress ratio +-0.05"): the label (any case), blanks, "+-",
+// blanks, an unsigned number. Scanned by hand: std::regex recurses per character and overflows the stack on a
+// long comment.
 double sigma_from_comments(const CsvTable& t, const std::string& label) {
-  const std::regex re(std::regex_replace(label, std::regex("[.^$|()\\[\\]{}*+?\\\\]"), "\\$&") +
-                          "\\s*\\+-\\s*([0-9]*\\.?[0-9]+([eE][-+]?[0-9]+)?)",
-                      std::regex::icase);
-  for (const auto& c : t.comments) {
-    std::smatch m;
-    if (std::regex_search(c, m, re)) return std::stod(m[1].str());
+  auto lower = [](std::string s) {
+    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+  };
+  const std::string want = lower(label);
+  auto digits = [](const std::string& s, size_t i) {
+    size_t j = i;
+    while (j < s.size() && std::isdigit(static_cast<unsigned char>(s[j]))) ++j;
+    return j;
+  };
+  for (const auto& comment : t.comments) {
+    const std::string c = lower(comment);
+    for (size_t at = c.find(want); at != std::string::npos; at = c.find(want, at + 1)) {
+      size_t i = at + want.size();
+      while (i < c.size() && std::isspace(static_cast<unsigned char>(c[i]))) ++i;
+      if (c.compare(i, 2, "+-") != 0) continue;
+      i += 2;
+      while (i < c.size() && std::isspace(static_cast<unsigned char>(c[i]))) ++i;
+      // [0-9]*\.?[0-9]+([eE][-+]?[0-9]+)?
+      const size_t start = i;
+      size_t j = digits(c, i);
+      if (j < c.size() && c[j] == '.') j = digits(c, j + 1);
+      if (j == start || (j == start + 1 && c[start] == '.')) continue;
+      if (j < c.size() && c[j] == 'e') {
+        size_t k = j + 1;
+        if (k < c.size() && (c[k] == '+' || c[k] == '-')) ++k;
+        if (digits(c, k) > k) j = digits(c, k);
+      }
+      const std::string text = c.substr(start, j - start);
+      const double v = std::strtod(text.c_str(), nullptr);
+      if (!std::isfinite(v))
+        throw ClosureError(t.file + ": the uncertainty '" + label + " +-" + text.substr(0, 40) +
+                           (text.size() > 40 ? "..." : "") + "' in the '#' comment lines is not a finite number");
+      return v;
+    }
   }
   throw ClosureError(t.file + ": no uncertainty '" + label + " +-VALUE' in the '#' comment lines (the set-up's"
                      " sigma_label); give it there or set sigma = VALUE in the set-up's channel");

@@ -1,6 +1,7 @@
 #include "setup_config.h"
 
 #include <climits>
+#include <cmath>
 #include <cstdlib>
 #include <stdlib.h>
 #include <fstream>
@@ -64,6 +65,31 @@ double to_double(const ConfigFile& c, const ConfigSection& s, const std::string&
     throw ClosureError(where(c, s.value_line.at(key)) + ": [" + s.type + " " + s.name + "] " + key +
                        " = '" + v + "' is not a number");
   return d;
+}
+
+std::string number(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+
+// A number that must be finite and >= lo (an uncertainty, a tolerance, a z value).
+double to_finite(const ConfigFile& c, const ConfigSection& s, const std::string& key, double lo) {
+  const double d = to_double(c, s, key);
+  if (!std::isfinite(d) || d < lo)
+    throw ClosureError(where(c, s.value_line.at(key)) + ": [" + s.type + (s.name.empty() ? "" : " " + s.name) + "] " +
+                       key + " = '" + s.values.at(key) + "' is not allowed: a finite number >= " + number(lo));
+  return d;
+}
+
+// A whole number in [lo, hi] (checked before the conversion: a cast of nan or 1e300 to int is undefined).
+int to_int(const ConfigFile& c, const ConfigSection& s, const std::string& key, int lo, int hi) {
+  const double d = to_double(c, s, key);
+  if (!(d >= lo && d <= hi) || d != std::floor(d))
+    throw ClosureError(where(c, s.value_line.at(key)) + ": [" + s.type + (s.name.empty() ? "" : " " + s.name) + "] " +
+                       key + " = '" + s.values.at(key) + "' is not allowed: a whole number in " + std::to_string(lo) +
+                       ".." + std::to_string(hi));
+  return static_cast<int>(d);
 }
 
 void check_keys(const ConfigFile& c, const ConfigSection& s, const std::set<std::string>& allowed,
@@ -147,7 +173,7 @@ Setup load_setup(const std::string& path, const std::map<std::string, std::strin
       st.abscissa_sim = get(s, "abscissa_sim");
       st.abscissa_data = get(s, "abscissa_data");
       st.abscissa_unit = get(s, "abscissa_unit");
-      if (s.values.count("abscissa_sigma")) st.abscissa_sigma = to_double(c, s, "abscissa_sigma");
+      if (s.values.count("abscissa_sigma")) st.abscissa_sigma = to_finite(c, s, "abscissa_sigma", 0.0);
       st.abscissa_sigma_label = get(s, "abscissa_sigma_label");
       st.data_file = s.values.count("data") ? resolve(base, get(s, "data")) : "";
       st.python = get(s, "python", "/usr/bin/python3");
@@ -184,7 +210,7 @@ Setup load_setup(const std::string& path, const std::map<std::string, std::strin
       ch.sim_column = get(s, "sim");
       ch.data_column = get(s, "data");
       ch.unit = get(s, "unit");
-      if (s.values.count("sigma")) ch.sigma = to_double(c, s, "sigma");
+      if (s.values.count("sigma")) ch.sigma = to_finite(c, s, "sigma", 0.0);
       ch.sigma_label = get(s, "sigma_label");
       st.channels.push_back(ch);
     } else if (s.type == "feature") {
@@ -198,7 +224,13 @@ Setup load_setup(const std::string& path, const std::map<std::string, std::strin
         throw ClosureError(where(c, s.value_line.at("kind")) + ": [feature " + s.name + "] kind '" + fe.kind +
                            "' unknown; allowed: max_angle argmax angle_at max_dilatancy initial_slope value_at");
       fe.channel = get(s, "channel");
-      fe.x = s.values.count("x") ? to_double(c, s, "x") : -1.0;
+      fe.x = -1.0;
+      if (s.values.count("x")) {
+        fe.x = to_double(c, s, "x");
+        if (!std::isfinite(fe.x))
+          throw ClosureError(where(c, s.value_line.at("x")) + ": [feature " + s.name + "] x = '" + s.values.at("x") +
+                             "' is not allowed: a finite number (< 0: the end of the compared range)");
+      }
       fe.unit = get(s, "unit");
       st.features.push_back(fe);
     } else if (s.type == "effect") {
@@ -209,7 +241,7 @@ Setup load_setup(const std::string& path, const std::map<std::string, std::strin
       ef.probe = to_double(c, s, "probe");
       if (s.values.count("min")) ef.min = to_double(c, s, "min");
       if (s.values.count("max")) ef.max = to_double(c, s, "max");
-      if (ef.probe == 0.0 || ef.probe < ef.min || ef.probe > ef.max)
+      if (!std::isfinite(ef.probe) || ef.probe == 0.0 || ef.probe < ef.min || ef.probe > ef.max)
         throw ClosureError(where(c, s.value_line.at("probe")) + ": [effect " + s.name +
                            "] probe must be non-zero and inside [min, max]");
       ef.unit = get(s, "unit");
@@ -224,15 +256,14 @@ Setup load_setup(const std::string& path, const std::map<std::string, std::strin
       if (st.search.seeds.size() < 2)
         throw ClosureError(where(c, s.value_line.at("seeds")) + ": [search] seeds needs at least two packings"
                            " (their scatter is the DEM noise level)");
-      if (s.values.count("max_fit_runs")) st.search.max_fit_runs = static_cast<int>(to_double(c, s, "max_fit_runs"));
-      if (s.values.count("fit_tol")) st.search.fit_tol = to_double(c, s, "fit_tol");
-      if (s.values.count("noise_z")) st.search.noise_z = to_double(c, s, "noise_z");
-      if (s.values.count("scatter_window"))
-        st.search.scatter_window = static_cast<int>(to_double(c, s, "scatter_window"));
-      if (s.values.count("signature_snr_min")) st.search.signature_snr_min = to_double(c, s, "signature_snr_min");
-      if (s.values.count("strength_z")) st.search.strength_z = to_double(c, s, "strength_z");
+      if (s.values.count("max_fit_runs")) st.search.max_fit_runs = to_int(c, s, "max_fit_runs", 0, 1000);
+      if (s.values.count("fit_tol")) st.search.fit_tol = to_finite(c, s, "fit_tol", 0.0);
+      if (s.values.count("noise_z")) st.search.noise_z = to_finite(c, s, "noise_z", 0.0);
+      if (s.values.count("scatter_window")) st.search.scatter_window = to_int(c, s, "scatter_window", 0, 1000000);
+      if (s.values.count("signature_snr_min")) st.search.signature_snr_min = to_finite(c, s, "signature_snr_min", 0.0);
+      if (s.values.count("strength_z")) st.search.strength_z = to_finite(c, s, "strength_z", 0.0);
       if (s.values.count("shrinkage")) st.search.shrinkage = to_double(c, s, "shrinkage");
-      if (st.search.shrinkage < 0.0 || st.search.shrinkage > 1.0)
+      if (!(st.search.shrinkage >= 0.0 && st.search.shrinkage <= 1.0))
         throw ClosureError(where(c, s.value_line.at("shrinkage")) + ": [search] shrinkage must be in [0, 1]");
       st.search.criterion = get(s, "criterion", "BIC");
       if (st.search.criterion != "AIC" && st.search.criterion != "BIC")

@@ -323,8 +323,16 @@ bool check_value(const Row &row, const std::string &value, const Lookup &lookup,
     allowed = join_or(vals);
     ok = std::find(vals.begin(), vals.end(), value) != vals.end();
   } else if (t == "string") {
+    // std::regex matches recursively, a stack frame or more per character: a value of some ten thousand characters
+    // overflows the stack (a segfault instead of the error message). No variable of the inputs needs that much.
+    constexpr size_t kMaxStringValue = 2000;
     allowed = "a string matching " + row.allowed;
-    ok = std::regex_match(value, std::regex(row.allowed));
+    if (value.size() > kMaxStringValue) allowed += " of at most " + std::to_string(kMaxStringValue) + " characters";
+    try {
+      ok = value.size() <= kMaxStringValue && std::regex_match(value, std::regex(row.allowed));
+    } catch (const std::regex_error &) {
+      ok = false;  // too complex to decide: refused, with what is allowed
+    }
   } else if (t == "dir") {
     std::vector<std::string> need;
     if (row.allowed != "-") need = split(row.allowed, ',');

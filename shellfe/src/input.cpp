@@ -21,14 +21,15 @@ struct Line {
       size_t pos;
       double v = std::stod(w[i], &pos);
       if (pos != w[i].size()) throw std::invalid_argument("");
+      if (!std::isfinite(v)) throw std::out_of_range("");
       return v;
     } catch (const std::exception &) {
-      fail(what + " '" + w[i] + "' is not a number");
+      fail(what + " '" + w[i] + "' is not a finite number");
     }
   }
   int integer(size_t i, const std::string &what) const {
     double v = num(i, what);
-    if (v != (long)v) fail(what + " '" + w[i] + "' is not an integer");
+    if (v != std::floor(v) || std::abs(v) > 2147483647.0) fail(what + " '" + w[i] + "' is not an integer (32-bit)");
     return (int)v;
   }
   Eigen::Vector3d vec(size_t i, const std::string &what) const {

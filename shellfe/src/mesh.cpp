@@ -1,5 +1,6 @@
 #include "shellfe/mesh.h"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <unordered_map>
@@ -52,7 +53,17 @@ void Mesh::add_box_element_set(const std::string &name, const Eigen::Vector3d &l
 void add_plate(Mesh &mesh, const PlateSpec &p) {
   if (p.nu < 1 || p.nv < 1)
     throw Error("plate " + p.name + ": divisions must be >= 1 (got " + std::to_string(p.nu) + " " + std::to_string(p.nv) + ")");
-  if (!(p.length_u > 0) || !(p.length_v > 0)) throw Error("plate " + p.name + ": size must be > 0");
+  // The generator's node numbering is int, and a plate of more elements than this is a typing error (the solver
+  // would need far more memory than any machine it runs on): refused here, before anything is allocated.
+  constexpr long kMaxPlateElements = 1000000;
+  if (static_cast<long>(p.nu) * p.nv > kMaxPlateElements)
+    throw Error("plate " + p.name + ": divisions " + std::to_string(p.nu) + " " + std::to_string(p.nv) + " give " +
+                std::to_string(static_cast<long>(p.nu) * p.nv) + " elements; allowed: at most " +
+                std::to_string(kMaxPlateElements) + " per plate");
+  if (!(p.length_u > 0) || !(p.length_v > 0) || !std::isfinite(p.length_u) || !std::isfinite(p.length_v))
+    throw Error("plate " + p.name + ": size must be > 0 and finite");
+  if (!p.origin.allFinite() || !p.axis_u.allFinite() || !p.axis_v.allFinite())
+    throw Error("plate " + p.name + ": origin, axis_u and axis_v must be finite");
   const Eigen::Vector3d u = p.axis_u.normalized(), v = p.axis_v.normalized();
   if (p.axis_u.norm() == 0 || p.axis_v.norm() == 0 || std::abs(u.dot(v)) > 1e-9)
     throw Error("plate " + p.name + ": axis_u and axis_v must be non-zero and orthogonal");
@@ -121,6 +132,7 @@ void read_quad_mesh(Mesh &mesh, const std::string &path) {
         long id;
         double x, y, z;
         if (!(ss >> id >> x >> y >> z)) fail("node line must be: id x y z");
+        if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) fail("node " + std::to_string(id) + ": coordinates must be finite");
         if (node_of_id.count(id)) fail("duplicate node id " + std::to_string(id));
         node_of_id[id] = (int)mesh.nodes.size();
         mesh.nodes.emplace_back(x, y, z);
@@ -137,6 +149,7 @@ void read_quad_mesh(Mesh &mesh, const std::string &path) {
           if (it == node_of_id.end()) fail("quad " + std::to_string(id) + " uses unknown node " + std::to_string(n[a]));
           q[a] = it->second;
         }
+        if (elem_of_id.count(id)) fail("duplicate quad id " + std::to_string(id));
         elem_of_id[id] = (int)mesh.quads.size();
         mesh.quads.push_back(q);
       }
@@ -153,6 +166,11 @@ void read_quad_mesh(Mesh &mesh, const std::string &path) {
           if (it == map.end()) fail(kw + " " + name + ": unknown id " + std::to_string(id));
           ids.push_back(it->second);
         }
+        // a word that is not an id stops the extraction before the end of the line
+        std::string word;
+        if ((long)ids.size() < count && !ss.eof() && (ss.clear(), ss >> word))
+          fail(kw + " " + name + ": '" + word + "' is not an id (allowed: the integer ids of the " +
+               (kw == "nodeset" ? "nodes" : "quads") + " block)");
       }
       (kw == "nodeset" ? mesh.node_sets : mesh.element_sets)[name] = ids;
     } else {
