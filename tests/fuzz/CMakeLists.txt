@@ -1,5 +1,6 @@
-# Mutation fuzzing of the readers (tests/fuzz/fuzz_mutate.h; doc/testing.md): in-process, a few hundred cases per
-# reader (quick), and the programs on mutated inputs (slow: shellfe, dspile-closure, lmp with dspile's fixes).
+# Mutation fuzzing of the readers (tests/fuzz/fuzz_mutate.h; doc/testing.md): in-process, 800 to 1500 cases per
+# reader (quick), and the programs on mutated inputs (slow: shellfe, dspile-closure, lmp with dspile's fixes,
+# contact model and fix shell/couple).
 # More cases or another seed: DSPILE_FUZZ_CASES=5000 DSPILE_FUZZ_SEED=7 ctest -R fuzz_
 set(FUZZ_CLOSURE_SOURCES ${PROJECT_SOURCE_DIR}/closure/src/csv_table.cpp ${PROJECT_SOURCE_DIR}/closure/src/setup_config.cpp
     ${PROJECT_SOURCE_DIR}/closure/src/measured_data.cpp)
@@ -7,3 +8,15 @@ dspile_add_gtest(NAME fuzz_readers SOURCES test_fuzz_readers.cpp ${FUZZ_CLOSURE_
                  LIBS shellfe_lib dspile_mock_partner LABELS fuzz quick)
 target_include_directories(fuzz_readers PRIVATE ${PROJECT_SOURCE_DIR}/closure/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(fuzz_readers PRIVATE DSPILE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The programs on mutated input files (fuzz_programs.py): shellfe, dspile-closure check-data, lmp with the fixes'
+# and the contact model's lines mutated (about 135 runs, 1 to 2 minutes); lmp with fix shell/couple lines mutated,
+# the mock structure spawned as the partner (20 runs, 2 processes).
+dspile_add_run_test(NAME fuzz_programs
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_programs.py
+          --only shellfe,closure_setup,closure_data,lmp_fixes,lmp_contact --closure $<TARGET_FILE:dspile-closure>
+  PROCESSORS 1 LABELS fuzz)
+dspile_add_run_test(NAME fuzz_programs_couple
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_programs.py
+          --only lmp_couple --mock $<TARGET_FILE:dspile-mock-structure>
+  PROCESSORS 2 LABELS fuzz coupling)
