@@ -1,13 +1,32 @@
 #include "shellfe_partner.h"
 
+#include <algorithm>
+
 namespace shellfe {
 
 namespace cpl = dspile::coupling;
 
+namespace {
+// Partner mode with modified Newton (tangent_reuse > 0): the factorised tangent may serve many exchanges (it is
+// refreshed when the residual falls by less than -shell_tangent_refresh_ratio per iteration), so the input's
+// count is raised to at least this unless -shell_tangent_reuse is given (bench/fe_exchange: 120 elements per plate,
+// 10 iterations: a tangent every 3 exchanges, 100: every 11).
+constexpr int kPartnerTangentReuse = 100;
+
+shellfe::Problem partner_problem(const shellfe::Problem &p) {
+  shellfe::Problem q = p;
+  PetscBool given = PETSC_FALSE;
+  if (PetscOptionsHasName(NULL, "shell_", "-tangent_reuse", &given)) given = PETSC_FALSE;
+  if (!given && q.analysis.nonlinear && q.analysis.tangent_reuse > 0)
+    q.analysis.tangent_reuse = std::max(q.analysis.tangent_reuse, kPartnerTangentReuse);
+  return q;
+}
+}  // namespace
+
 ShellfePartner::ShellfePartner(const shellfe::Problem &problem, std::vector<ShellfePlate> plates,
                                std::vector<std::string> reaction_sets, std::vector<PrescribedMotion> motions,
                                MPI_Comm comm)
-    : solver_(new shellfe::Solver(problem, comm)), motions_(std::move(motions)) {
+    : solver_(new shellfe::Solver(partner_problem(problem), comm)), motions_(std::move(motions)) {
   const std::vector<shellfe::Vec3> &X = solver_->reference_coordinates();
   for (std::size_t i = 0; i < X.size(); ++i) {
     mesh_.node_ids.push_back(static_cast<std::int64_t>(i) + 1);  // FE node ids: 1-based shellfe indices
@@ -67,6 +86,7 @@ void ShellfePartner::advance(std::int64_t, double dt) {
     solver_->set_interface_springs(pending_k_, anchor);
   }
   time_ += dt;
+  const double scale = last_dt_ > 0 ? dt / last_dt_ : 0.0;  // predictor: the last increment times dt / last dt
   last_dt_ = dt;
   prev_face_ = positions();
   for (const PrescribedMotion &m : motions_) {
@@ -75,10 +95,12 @@ void ShellfePartner::advance(std::int64_t, double dt) {
     else
       solver_->set_prescribed(m.set, m.dof, m.velocity * time_);
   }
-  if (solver_->problem().analysis.dynamic)
+  if (solver_->problem().analysis.dynamic) {
     solver_->advance(dt);
-  else
+  } else {
+    solver_->predict(scale);  // no-op unless -shell_predictor (on with tangent_reuse > 0)
     solver_->solve_static(1);
+  }
 }
 
 std::vector<double> ShellfePartner::contact_face(const shellfe::Solver &s, const std::vector<double> &offsets) {

@@ -39,6 +39,18 @@ PetscErrorCode default_solver_options() {
   if (!has_null) PetscCall(PetscOptionsSetValue(NULL, "-shell_mat_mumps_icntl_24", "1"));
   PetscFunctionReturn(0);
 }
+
+// Events for -log_view (bench/fe_exchange): the element loop for the internal force alone and for the tangent with
+// its assembly; the factorisation and the solves are PETSc's own events (MatLUFactorNum, MatSolve).
+PetscLogEvent ev_force = 0, ev_tangent = 0;
+PetscErrorCode register_events() {
+  PetscFunctionBeginUser;
+  if (!ev_force) {
+    PetscCall(PetscLogEventRegister("ShellIntForce", KSP_CLASSID, &ev_force));
+    PetscCall(PetscLogEventRegister("ShellTangent", KSP_CLASSID, &ev_tangent));
+  }
+  PetscFunctionReturn(0);
+}
 }  // namespace
 
 // Generalized-alpha coefficients and the start-of-step state (Chung & Hulbert 1993, J. Appl. Mech. 60:371).
@@ -300,6 +312,24 @@ void Solver::setup_petsc() {
     PetscBool monitor = PETSC_FALSE;
     PetscCall(PetscOptionsHasName(NULL, "shell_", "-monitor", &monitor));
     verbose_ = monitor;
+    PetscCall(register_events());
+    // modified Newton (doc/shellfe.md, Options): the input's tangent_reuse unless -shell_tangent_reuse is given;
+    // the factorised tangent survives changed interface springs (a new contact stiffness each exchange) by default
+    // when modified Newton is on
+    PetscInt reuse = problem_.analysis.tangent_reuse;
+    PetscCall(PetscOptionsGetInt(NULL, "shell_", "-tangent_reuse", &reuse, NULL));
+    if (reuse < 0) throw Error("-shell_tangent_reuse must be >= 0");
+    tangent_reuse_ = (int)reuse;
+    PetscBool persists = tangent_reuse_ > 0 ? PETSC_TRUE : PETSC_FALSE;
+    PetscCall(PetscOptionsGetBool(NULL, "shell_", "-tangent_reuse_persists", &persists, NULL));
+    tangent_persists_ = persists;
+    PetscReal ratio = tangent_refresh_;
+    PetscCall(PetscOptionsGetReal(NULL, "shell_", "-tangent_refresh_ratio", &ratio, NULL));
+    if (!(ratio > 0 && ratio <= 1)) throw Error("-shell_tangent_refresh_ratio must be in (0, 1]");
+    tangent_refresh_ = ratio;
+    PetscBool predictor = tangent_reuse_ > 0 ? PETSC_TRUE : PETSC_FALSE;
+    PetscCall(PetscOptionsGetBool(NULL, "shell_", "-predictor", &predictor, NULL));
+    predictor_ = predictor;
     PetscFunctionReturn(0);
   };
   petsc_check(setup(), "solver setup");
@@ -333,10 +363,13 @@ void Solver::set_prescribed(const std::string &set, int dof, double value) {
 }
 
 void Solver::set_interface_springs(const std::vector<double> &k, const std::vector<double> &u0) {
+  // Modified Newton may keep a tangent formed with the previous springs (-shell_tangent_reuse_persists): the
+  // residual has the new ones, the iteration converges to the same state, the tangent is refreshed if it slows.
+  const bool keep_tangent = problem_.analysis.nonlinear && tangent_reuse_ > 0 && tangent_persists_;
   if (k.empty() && u0.empty()) {
     spring_k_.clear();
     spring_u0_.clear();
-    matrix_valid_ = false;
+    if (!keep_tangent) matrix_valid_ = false;
     return;
   }
   if ((int)k.size() != 3 * N_ || (int)u0.size() != 3 * N_)
@@ -350,7 +383,7 @@ void Solver::set_interface_springs(const std::vector<double> &k, const std::vect
       spring_k_[6 * n + c] = k[3 * n + c];
       spring_u0_[6 * n + c] = u0[3 * n + c];
     }
-  matrix_valid_ = false;
+  if (!keep_tangent) matrix_valid_ = false;
 }
 
 void Solver::set_load_factor(double lambda) {
@@ -365,6 +398,8 @@ void Solver::internal(std::vector<double> &f, bool matrix, double c_stiff, doubl
   std::vector<double> floc(ndof_, 0.0);
   const bool reuse = matrix && !nl && matrix_valid_ && matrix_ck_ == c_stiff && matrix_cm_ == c_mass;
   const bool assemble = matrix && !reuse;
+  const PetscLogEvent ev = assemble ? ev_tangent : ev_force;
+  petsc_check(PetscLogEventBegin(ev, 0, 0, 0, 0), "PetscLogEventBegin");
   if (assemble) petsc_check(MatZeroEntries(A_), "MatZeroEntries");
   std::vector<PetscInt> rows(24), cols(24);
   Eigen::Matrix<double, 24, 24, Eigen::RowMajor> Kr;
@@ -455,6 +490,7 @@ void Solver::internal(std::vector<double> &f, bool matrix, double c_stiff, doubl
     matrix_ck_ = c_stiff;
     matrix_cm_ = c_mass;
   }
+  petsc_check(PetscLogEventEnd(ev, 0, 0, 0, 0), "PetscLogEventEnd");
 }
 
 PetscErrorCode Solver::petsc_solve(const std::vector<double> &rhs, std::vector<double> &dx, KSPConvergedReason *reason,
@@ -549,6 +585,12 @@ SolveInfo Solver::newton(const std::vector<double> &fe, const std::vector<double
   // was negligible (< 1e-10 of the displacement scale) and the residual is small (< 1e-5).
   bool correction_negligible = false;
   double prev_residual = 0;
+  // -shell_tangent_reuse_persists: a correction with a kept tangent that made the residual grow (e.g. new stiff
+  // interface springs the old tangent lacks: an overshoot) is taken back, and the next one uses a new tangent
+  bool stale_step = false, force_new = false;
+  std::vector<Vec3> u_back, th_back;
+  std::vector<Mat3> R_back;
+  std::vector<double> inc_back;
   for (int it = 0;; ++it) {
     internal(fint, false, ck, cm);
     // effective residual r = f_ext_eff - ck f_int - inertia
@@ -603,13 +645,23 @@ SolveInfo Solver::newton(const std::vector<double> &fe, const std::vector<double
         << " (smaller load steps: analysis ... steps N, or a larger max_iter)";
       throw Error(s.str());
     }
+    if (stale_step && tangent_persists_ && info.residual > prev_residual) {
+      if (verbose_ && rank_ == 0) std::printf("shellfe:   correction with the kept tangent taken back\n");
+      u_ = u_back, R_ = R_back, theta_ = th_back, inc = inc_back;
+      stale_step = false, force_new = true, correction_negligible = false;
+      continue;  // the residual of the restored state, then a new tangent
+    }
     std::vector<double> ftmp;
     const double t0 = MPI_Wtime();
     // modified Newton (nonlinear, tangent_reuse > 0): keep the factorised tangent while it still converges well
-    const bool keep = problem_.analysis.nonlinear && an.tangent_reuse > 0 && matrix_valid_ && tangent_age_ < an.tangent_reuse &&
-                      matrix_ck_ == ck && matrix_cm_ == cm && (it == 0 || info.residual < 0.25 * prev_residual);
+    const bool keep = problem_.analysis.nonlinear && tangent_reuse_ > 0 && matrix_valid_ && tangent_age_ < tangent_reuse_ &&
+                      matrix_ck_ == ck && matrix_cm_ == cm && (it == 0 || info.residual < tangent_refresh_ * prev_residual) &&
+                      !force_new;
+    stale_step = keep;
+    force_new = false;
     if (keep) {
       ++tangent_age_;
+      if (tangent_persists_) u_back = u_, R_back = R_, th_back = theta_, inc_back = inc;
     } else {
       internal(ftmp, true, ck, cm);  // tangent (linear mode: assembled once and reused)
       tangent_age_ = 0;
@@ -632,6 +684,35 @@ SolveInfo Solver::newton(const std::vector<double> &fe, const std::vector<double
 }
 
 SolveInfo Solver::solve_static(int steps) {
+  // Newton failing with what modified Newton carries over from the last solve (a kept tangent, the predictor's
+  // start): the solve is redone from the last converged state with a new tangent and without them (as with
+  // -shell_tangent_reuse_persists 0 -shell_predictor 0).
+  const bool carried = predicted_ || (tangent_persists_ && tangent_reuse_ > 0 && problem_.analysis.nonlinear);
+  const std::vector<Vec3> u0 = predicted_ ? conv_u_ : u_, th0 = predicted_ ? conv_th_ : theta_;
+  const std::vector<Mat3> R0 = predicted_ ? conv_R_ : R_;
+  predicted_ = false;
+  try {
+    return solve_static_ramp(steps);
+  } catch (const Error &e) {
+    if (!carried || std::string(e.what()).find("Newton") == std::string::npos) throw;
+    if (verbose_ && rank_ == 0) std::printf("shellfe:   Newton failed; solving again with a new tangent from the last state\n");
+    u_ = u0, theta_ = th0, R_ = R0;
+    matrix_valid_ = false;
+    tangent_age_ = 0;
+    const bool persists = tangent_persists_;
+    tangent_persists_ = false;
+    try {
+      SolveInfo si = solve_static_ramp(steps);
+      tangent_persists_ = persists;
+      return si;
+    } catch (...) {
+      tangent_persists_ = persists;
+      throw;
+    }
+  }
+}
+
+SolveInfo Solver::solve_static_ramp(int steps) {
   if (steps <= 0) steps = problem_.analysis.steps;
   std::vector<double> fe_target(ndof_), pv_target(ndof_), fe(ndof_), pv(ndof_);
   for (int d = 0; d < ndof_; ++d) {
@@ -662,7 +743,30 @@ SolveInfo Solver::solve_static(int steps) {
   total.steps = steps;
   fext_applied_ = fe_target;
   pres_applied_ = pv_target;
+  // the increment of this solve, for predict() before the next one
+  if (have_conv_) {
+    for (int n = 0; n < N_; ++n) {
+      inc_u_[n] = u_[n] - conv_u_[n];
+      inc_w_[n] = problem_.analysis.nonlinear ? rotation_log(R_[n] * conv_R_[n].transpose()) : Vec3(theta_[n] - conv_th_[n]);
+    }
+    have_inc_ = true;
+  }
+  conv_u_ = u_, conv_R_ = R_, conv_th_ = theta_;
+  inc_u_.resize(N_), inc_w_.resize(N_);
+  have_conv_ = true;
   return total;
+}
+
+void Solver::predict(double s) {
+  if (!predictor_ || !have_inc_ || !(s > 0) || !std::isfinite(s)) return;
+  predicted_ = true;
+  for (int n = 0; n < N_; ++n) {
+    u_[n] += s * inc_u_[n];
+    if (problem_.analysis.nonlinear)
+      R_[n] = rotation_exp(s * inc_w_[n]) * R_[n];
+    else
+      theta_[n] += s * inc_w_[n];
+  }
 }
 
 SolveInfo Solver::static_step(const std::vector<double> &fe0, const std::vector<double> &pv0,
@@ -802,6 +906,7 @@ std::vector<Mat3> Solver::element_frames() const {
 }
 
 void Solver::apply_rigid_motion(const Mat3 &Q, const Vec3 &o, const Vec3 &t) {
+  have_conv_ = have_inc_ = predicted_ = false;
   for (int n = 0; n < N_; ++n) {
     u_[n] = Q * (X_[n] + u_[n] - o) + o + t - X_[n];
     R_[n] = Q * R_[n];
@@ -916,7 +1021,9 @@ void Solver::restore_state(const std::vector<double> &in) {
   time_ = sc[0];
   dyn_started_ = sc[1] != 0;
   lambda_ = sc[2];
-  // The factorised tangent belongs to the state before the restore: form a new one at the next solve.
+  // The factorised tangent belongs to the state before the restore: form a new one at the next solve; no
+  // predictor before the next solve (its increment is not saved).
+  have_conv_ = have_inc_ = predicted_ = false;
   matrix_valid_ = false;
   matrix_cm_ = matrix_ck_ = -1;
   tangent_age_ = 0;

@@ -67,6 +67,11 @@ class Solver {
   // Static equilibrium, ramping loads and prescribed values from the last solved state to the current targets in
   // `steps` load steps (<= 0: problem.analysis.steps).
   SolveInfo solve_static(int steps = 0);
+  // Predictor for a sequence of small static solves (the partner's exchanges), on with -shell_predictor (default:
+  // with modified Newton, tangent_reuse > 0): moves the state by s times the increment of the last static solve,
+  // the starting point of the next one (the converged answer is the same within tol). No-op without a previous
+  // increment (first solve, after restore_state or apply_rigid_motion).
+  void predict(double s);
   // One implicit generalized-alpha step (Chung & Hulbert 1993) of length dt with the current targets.
   SolveInfo advance(double dt);
   double time() const { return time_; }
@@ -111,6 +116,7 @@ class Solver {
   double support_force(int d) const;  // support spring force k (u - anchor) on dof d (0 without a spring)
   void internal(std::vector<double> &f, bool matrix, double c_stiff, double c_mass);
   SolveInfo newton(const std::vector<double> &fe, const std::vector<double> &pv, const Dynamic *dyn);
+  SolveInfo solve_static_ramp(int steps);  // solve_static without its retry
   // Static load step from (fe0, pv0) to (fe1, pv1); on Newton failure retried as two halves, `depth` times.
   SolveInfo static_step(const std::vector<double> &fe0, const std::vector<double> &pv0, const std::vector<double> &fe1,
                         const std::vector<double> &pv1, int depth);
@@ -154,6 +160,13 @@ class Solver {
   bool matrix_valid_ = false;  // linear mode: the assembled operator can be reused
   double matrix_cm_ = -1, matrix_ck_ = -1;
   int tangent_age_ = 0;  // modified Newton: iterations since the factorised tangent was formed
+  int tangent_reuse_ = 0;  // modified Newton: problem.analysis.tangent_reuse or -shell_tangent_reuse
+  bool tangent_persists_ = false;  // -shell_tangent_reuse_persists: keep the tangent when the interface springs change
+  double tangent_refresh_ = 0.25;  // -shell_tangent_refresh_ratio: new tangent if the residual falls by less
+  bool predictor_ = false;  // -shell_predictor: predict() starts the next static solve from the extrapolated state
+  bool have_conv_ = false, have_inc_ = false, predicted_ = false;
+  std::vector<Vec3> conv_u_, conv_th_, inc_u_, inc_w_;  // state after the last static solve, its increment
+  std::vector<Mat3> conv_R_;
   bool verbose_ = false;
   double row_scale_ = 1;  // diagonal of the constraint rows (mean element stiffness diagonal)
 };
