@@ -22,6 +22,13 @@ dspile_add_run_test(NAME coupling_bad_input
           -- ${DSPILE_MPIEXEC} -np 1 $<TARGET_FILE:lmp> -in {input} -var mock $<TARGET_FILE:dspile-mock-structure>
   PROCESSORS 2 LABELS coupling)
 
+# The prepared specimen of in.hload by force balance on horizontal sections, measure/sphere and the whole-specimen
+# average against the dumped contacts (rigid plates: no shellfe). 2000 particles x36 fill the 60 x 60 x 160 mm box
+# at the test's porosity, as 10000 x21 do.
+dspile_add_run_test(NAME coupling_hload_specimen
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_hload_specimen.py 2000 toyoura_psd_x36
+  PROCESSORS 1 LABELS coupling)
+
 # With shellfe as the partner (test adapter ShellfePartner, in-process): needs the shell solver library.
 if(TARGET shellfe_lib)
   dspile_add_gtest(NAME coupling_shellfe_partner SOURCES test_shellfe_partner.cpp LIBS shellfe_partner LABELS coupling)

@@ -30,6 +30,10 @@ import tempfile
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
 from dspile_checks import LMP, SHELLFE, SRC, MPIEXEC, check, exit_code, failures, run as run_guarded  # noqa: E402
 
+# 6 x 20 = 120 elements per sheet pile instead of in.hload's 300: what these runs check does not depend on the
+# mesh (results/hload/README.md has the mesh convergence), and the FE time per exchange is 2.5 times less
+COARSE_PLATES = ['-var', 'div_w', '6', '-var', 'div_h', '20']
+
 N = sys.argv[1] if len(sys.argv) > 1 else '1000'
 D_END = float(sys.argv[2]) if len(sys.argv) > 2 else 0.003  # m
 NP = sys.argv[3] if len(sys.argv) > 3 else '2'
@@ -62,7 +66,7 @@ def main():
     cmd = MPIEXEC + ['-np', NP, LMP, '-in', os.path.join(SRC, 'inputs', 'in.hload'), '-log', 'log.lammps',
                      '-var', 'inputs', os.path.join(SRC, 'inputs'), '-var', 'out', out, '-var', 'plates', 'shell',
                      '-var', 'N', N, '-var', 'psd', 'toyoura_psd_x36', '-var', 'd_end', repr(D_END),
-                     '-var', 'n_out', str(ROWS), '-var', 'n_vtk', str(ROWS), '-var', 'shellfe', SHELLFE]
+                     '-var', 'n_out', str(ROWS), '-var', 'n_vtk', str(ROWS), '-var', 'shellfe', SHELLFE] + COARSE_PLATES
     rc, text, seconds = run_guarded(cmd, out, GUARD)
     print(f'     run: {seconds:.1f} s, output in {out}')
     check('coupled run ends cleanly', rc == 0, text[-3000:])
