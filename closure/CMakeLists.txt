@@ -1,5 +1,5 @@
 # dspile-closure: the closure tool (residual against measured data -> missing effect; doc/closure.md). C++17, Eigen
-# only; runs the model through lmp.
+# and nlohmann::json (Debian nlohmann-json3-dev) for the JSON reports; runs the model through lmp.
 # Added to the top-level build by `add_subdirectory(closure)`; also builds standalone:
 #   cmake -S closure -B build-closure && cmake --build build-closure -j2
 cmake_minimum_required(VERSION 3.18)
@@ -11,13 +11,12 @@ if(NOT DEFINED PROJECT_NAME)
     set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
   endif()
   find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-  find_package(Threads REQUIRED)
-else()
-  find_package(Threads REQUIRED)
 endif()
+find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 add_executable(dspile-closure
   src/main.cpp src/csv_table.cpp src/setup_config.cpp src/content_hash.cpp src/model_runner.cpp
   src/measured_data.cpp src/comparison.cpp src/closure_analysis.cpp src/report.cpp src/synthetic_data.cpp)
-target_link_libraries(dspile-closure PRIVATE Eigen3::Eigen Threads::Threads)
+target_link_libraries(dspile-closure PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_options(dspile-closure PRIVATE -Wall -Wextra)

@@ -6,17 +6,24 @@
 #include <vector>
 
 #include "closure_error.h"
+#include "substitute.h"
 
 namespace closure {
 
-void ContentHash::add(const std::string& bytes) {
-  for (unsigned char c : bytes) {
-    h_ ^= c;
-    h_ *= 1099511628211ULL;   // FNV prime
+std::uint64_t fnv1a_64(const void* bytes, std::size_t n, std::uint64_t h) {
+  const unsigned char* p = static_cast<const unsigned char*>(bytes);
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= p[i];
+    h *= kFnvPrime;
   }
+  return h;
+}
+
+void ContentHash::add(const std::string& bytes) {
+  h_ = fnv1a_64(bytes.data(), bytes.size(), h_);
   // a separator so that ("ab","c") and ("a","bc") differ
-  h_ ^= 0xff;
-  h_ *= 1099511628211ULL;
+  const unsigned char separator = 0xff;
+  h_ = fnv1a_64(&separator, 1, h_);
 }
 
 void ContentHash::add_file(const std::string& path) {
@@ -36,27 +43,16 @@ std::string ContentHash::hex() const {
 
 namespace {
 
-std::string substitute(const std::string& s, const std::map<std::string, std::string>& vars) {
-  std::string out;
-  for (size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '$' && i + 1 < s.size()) {
-      std::string name;
-      size_t j;
-      if (s[i + 1] == '{') {
-        size_t b = s.find('}', i);
-        if (b == std::string::npos) { out += s.substr(i); break; }
-        name = s.substr(i + 2, b - i - 2);
-        j = b;
-      } else {
-        name = s.substr(i + 1, 1);
-        j = i + 1;
-      }
-      auto it = vars.find(name);
-      if (it != vars.end()) { out += it->second; i = j; continue; }
-    }
-    out += s[i];
-  }
-  return out;
+// ${var} and $x from the input's own index variables (and the -var values given), as LIGGGHTS expands them
+std::string substitute_names(const std::string& s, const std::map<std::string, std::string>& vars) {
+  return substitute(
+      s,
+      [&](const std::string& name) -> std::optional<std::string> {
+        auto it = vars.find(name);
+        if (it == vars.end()) return std::nullopt;
+        return it->second;
+      },
+      true);
 }
 
 void walk(const std::string& file, std::map<std::string, std::string>& vars, std::set<std::string>& seen,
@@ -73,7 +69,7 @@ void walk(const std::string& file, std::map<std::string, std::string>& vars, std
       // an index variable's first definition is its default (a -var on the command line comes first)
       std::string name, style, value;
       ls >> name >> style >> value;
-      if (style == "index" && !value.empty() && !vars.count(name)) vars[name] = substitute(value, vars);
+      if (style == "index" && !value.empty() && !vars.count(name)) vars[name] = substitute_names(value, vars);
       continue;
     }
     if (word != "include") continue;
@@ -81,7 +77,7 @@ void walk(const std::string& file, std::map<std::string, std::string>& vars, std
     // a file the run writes into its own output folder and then includes (in.hload's couple.in) is made from
     // the inputs already hashed: not an input
     if (arg.rfind("${out}/", 0) == 0) continue;
-    std::string path = substitute(arg, vars);
+    std::string path = substitute_names(arg, vars);
     if (path.find('$') != std::string::npos) unresolved.insert(path);
     else walk(path, vars, seen, unresolved);
   }

@@ -2,12 +2,19 @@
 // include, the lmp binary's bytes, every -var value). Collisions are not a security matter here; 64 bits make an
 // accidental one between a few thousand runs negligible (~1e-13).
 #pragma once
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <set>
 #include <string>
 
 namespace closure {
+
+constexpr std::uint64_t kFnvOffsetBasis = 1469598103934665603ULL;   // 64-bit FNV-1a
+constexpr std::uint64_t kFnvPrime = 1099511628211ULL;
+
+// The one FNV-1a loop: `h` continued over n bytes (start from kFnvOffsetBasis).
+std::uint64_t fnv1a_64(const void* bytes, std::size_t n, std::uint64_t h = kFnvOffsetBasis);
 
 class ContentHash {
  public:
@@ -16,7 +23,7 @@ class ContentHash {
   std::string hex() const;
 
  private:
-  uint64_t h_ = 1469598103934665603ULL;   // FNV offset basis
+  std::uint64_t h_ = kFnvOffsetBasis;
 };
 
 // The input file and, recursively, every file it includes ("include PATH" lines, with ${var} and $var replaced

@@ -92,6 +92,12 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
+// A number as the tool prints it (format_number: 10 significant digits), or null when it is not given (NaN).
+Json number_or_null(double v) {
+  if (std::isnan(v)) return nullptr;
+  return std::strtod(format_number(v).c_str(), nullptr);
+}
+
 bool is_prime(long n) {
   if (n < 2) return false;
   for (long d = 2; d * d <= n; ++d) if (n % d == 0) return false;
@@ -142,7 +148,7 @@ int run_mode(const Options& o) {
     }
     std::fprintf(stderr, "validate: synthetic data from packing %ld with %s\n", o.seed, truth_effect.c_str());
     auto truth_run = runner.run({runner.request(o.seed, strengths)});
-    std::system(("mkdir -p '" + o.out + "'").c_str());
+    make_folder(o.out);
     analysed_file = o.out + "/synthetic_data.csv";
     SyntheticSpec spec;
     spec.grid = o.grid;
@@ -150,10 +156,9 @@ int run_mode(const Options& o) {
     spec.note = "made by dspile-closure validate from the model on an unseen packing, with noise at the "
                 "uncertainties above (the effect and strength are in truth.json, which the analysis does not read)";
     write_synthetic(setup, data, truth_run[0].table, spec, analysed_file);
-    std::ofstream t(o.out + "/truth.json");
-    t << "{\"effect\": " << json_string(truth_effect) << ", \"var\": " << json_string(truth_var)
-      << ", \"strength\": " << (std::isnan(o.strength) ? std::string("null") : format_number(o.strength))
-      << ", \"seed\": " << o.seed << ", \"noise_seed\": " << o.noise_seed << "}\n";
+    write_json(o.out + "/truth.json", Json{{"effect", truth_effect}, {"var", truth_var},
+                                           {"strength", number_or_null(o.strength)}, {"seed", o.seed},
+                                           {"noise_seed", o.noise_seed}});
   }
   MeasuredData analysed = load_measured(setup, analysed_file);
   ClosureAnalysis analysis(setup, analysed, runner);
@@ -164,13 +169,12 @@ int run_mode(const Options& o) {
   ctx.runs_reused = runner.runs_reused();
   bool passed = true;
   if (validation) {
-    std::string checks;
+    Json checks = Json::array();
     std::string md = "## Validation\n\ntruth: " + truth_effect +
                      (truth_var.empty() ? "" : " (" + truth_var + " = " + format_number(o.strength) + ")") +
                      ", packing " + std::to_string(o.seed) + " (unseen)\n\n";
     auto check = [&](const std::string& name, bool ok, const std::string& detail) {
-      checks += std::string(checks.empty() ? "" : ", ") + "{\"check\": " + json_string(name) +
-                ", \"passed\": " + (ok ? "true" : "false") + ", \"detail\": " + json_string(detail) + "}";
+      checks.push_back({{"check", name}, {"passed", ok}, {"detail", detail}});
       md += "- " + name + ": " + (ok ? "PASS" : "FAIL") + " (" + detail + ")\n";
       passed = passed && ok;
     };
@@ -188,12 +192,10 @@ int run_mode(const Options& o) {
       check("weighted error at least halved", res.chi2_after <= 0.5 * res.chi2_before,
             "chi2 " + format_number(res.chi2_before) + " -> " + format_number(res.chi2_after));
     }
-    ctx.extra_json = "\"validation\": {\"truth_effect\": " + json_string(truth_effect) + ", \"truth_var\": " +
-                     json_string(truth_var) + ", \"truth_strength\": " +
-                     (std::isnan(o.strength) ? std::string("null") : format_number(o.strength)) +
-                     ", \"seed\": " + std::to_string(o.seed) + ", \"strength_rel_error\": " +
-                     (std::isnan(rel_err) ? std::string("null") : format_number(rel_err)) + ", \"checks\": [" +
-                     checks + "], \"passed\": " + (passed ? "true" : "false") + "}";
+    ctx.extra["validation"] = {{"truth_effect", truth_effect}, {"truth_var", truth_var},
+                               {"truth_strength", number_or_null(o.strength)}, {"seed", o.seed},
+                               {"strength_rel_error", number_or_null(rel_err)}, {"checks", checks},
+                               {"passed", passed}};
     ctx.extra_markdown = md + "\n**validation " + (passed ? "PASSED" : "FAILED") + "**\n";
   }
   write_report(o.out, setup, analysed, analysis, res, ctx);

@@ -1,12 +1,12 @@
 #include "model_runner.h"
 
-#include <sys/stat.h>
-#include <unistd.h>
+#include <stdlib.h>   // mkdtemp
 
 #include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <sstream>
@@ -14,26 +14,28 @@
 
 #include "closure_error.h"
 #include "content_hash.h"
+#include "substitute.h"
 
 namespace closure {
 namespace {
 
+namespace fs = std::filesystem;
+
 bool exists(const std::string& p) {
-  struct stat sb;
-  return stat(p.c_str(), &sb) == 0;
+  std::error_code ec;
+  return fs::exists(p, ec);
 }
 
 void make_dirs(const std::string& p) {
-  std::string cur;
-  std::istringstream in(p);
-  std::string part;
-  if (!p.empty() && p[0] == '/') cur = "/";
-  while (std::getline(in, part, '/')) {
-    if (part.empty()) continue;
-    cur += part + "/";
-    mkdir(cur.c_str(), 0755);
-  }
-  if (!exists(p)) throw ClosureError(p + ": cannot create the folder");
+  std::error_code ec;
+  fs::create_directories(p, ec);
+  if (!exists(p)) throw ClosureError(p + ": cannot create the folder" + (ec ? " (" + ec.message() + ")" : ""));
+}
+
+// A run folder that is thrown away; a failure to remove it leaves litter in the cache, not a wrong result.
+void remove_folder(const std::string& p) {
+  std::error_code ec;
+  fs::remove_all(p, ec);
 }
 
 std::string shell_quote(const std::string& s) {
@@ -122,22 +124,17 @@ std::string ModelRunner::command(const RunRequest& r, const std::string& out_dir
   }
   v["effect_vars"] = effect_vars;
   const std::string& t = setup_.command;
-  std::string out;
-  for (size_t i = 0; i < t.size(); ++i) {
-    if (t[i] == '$' && i + 1 < t.size() && t[i + 1] == '{') {
-      size_t b = t.find('}', i);
-      std::string name = t.substr(i + 2, b - i - 2);
-      auto it = v.find(name);
-      if (it == v.end())
-        throw ClosureError(setup_.file + ": [model] command uses ${" + name +
-                           "}, which is neither a [params] key nor seed, lmp, out, effect_vars");
-      out += it->second;
-      i = b;
-    } else {
-      out += t[i];
-    }
-  }
-  return out;
+  const size_t open = t.rfind("${");
+  if (open != std::string::npos && t.find('}', open) == std::string::npos)
+    throw ClosureError(setup_.file + ": [model] command uses ${" + t.substr(open + 2) +
+                       " without a closing }, which is neither a [params] key nor seed, lmp, out, effect_vars");
+  return substitute(t, [&](const std::string& name) -> std::optional<std::string> {
+    auto it = v.find(name);
+    if (it == v.end())
+      throw ClosureError(setup_.file + ": [model] command uses ${" + name +
+                         "}, which is neither a [params] key nor seed, lmp, out, effect_vars");
+    return it->second;
+  });
 }
 
 RunResult ModelRunner::run_one(const RunRequest& r, const std::string& check_file, bool parse) {
@@ -166,7 +163,7 @@ RunResult ModelRunner::run_one(const RunRequest& r, const std::string& check_fil
   const std::string out_file = tmp_dir + "/" + check_file;
   if (rc != 0 || !exists(out_file)) {
     const std::string failed = final_dir + ".failed";
-    std::system(("rm -rf " + shell_quote(failed)).c_str());
+    remove_folder(failed);
     std::rename(tmp_dir.c_str(), failed.c_str());
     throw ClosureError("model run failed (exit status " + std::to_string(rc) + ", output " +
                        (exists(failed + "/" + check_file) ? "written" : "missing") + "): " + cmd +
@@ -175,13 +172,13 @@ RunResult ModelRunner::run_one(const RunRequest& r, const std::string& check_fil
   if (parse) res.table = read_csv(out_file);   // a malformed output is an error before the folder is published
   // an input file edited while the run went on: its result belongs to neither version
   if (key(r) != k) {
-    std::system(("rm -rf " + shell_quote(tmp_dir)).c_str());
+    remove_folder(tmp_dir);
     throw ClosureError("model inputs changed during the run (cache key " + k + "); run again: " + cmd);
   }
   { std::ofstream f(tmp_dir + "/closure_done"); f << k << "\n"; }
   if (std::rename(tmp_dir.c_str(), final_dir.c_str()) != 0) {
     // another process published the same key meanwhile: both results are the same computation
-    std::system(("rm -rf " + shell_quote(tmp_dir)).c_str());
+    remove_folder(tmp_dir);
   }
   res.folder = final_dir;
   res.table.file = final_dir + "/" + check_file;
@@ -210,10 +207,10 @@ std::vector<RunResult> ModelRunner::run(const std::vector<RunRequest>& requests)
     for (const auto& kv : setup_.prepare_overrides) p.vars[kv.first] = kv.second;
     const std::string path = prepared[prep_of_seed.at(key(p))].folder + "/" + setup_.prepare_output;
     for (const auto& kv : setup_.prepare_pass) {
-      std::string v = kv.second;
-      size_t at = v.find("${prepared}");
-      if (at != std::string::npos) v.replace(at, 11, path);
-      r.vars[kv.first] = v;
+      r.vars[kv.first] = substitute(kv.second, [&](const std::string& name) -> std::optional<std::string> {
+        if (name == "prepared") return path;
+        return std::nullopt;
+      });
     }
   }
   return run_pool(main_runs, setup_.output_file, true);

@@ -3,23 +3,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "closure_error.h"
 
 namespace closure {
-
-std::string json_string(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\', o += c;
-    else if (c == '\n') o += "\\n";
-    else if (static_cast<unsigned char>(c) < 0x20) o += ' ';
-    else o += c;
-  }
-  return o + "\"";
-}
 
 namespace {
 
@@ -28,6 +18,13 @@ std::string num(double v) {
   char b[64];
   std::snprintf(b, sizeof b, "%.6g", v);
   return b;
+}
+
+// The JSON report carries the same 6 significant digits as the Markdown one (the reports are committed and
+// compared by eye); a value that is not finite is null.
+Json jnum(double v) {
+  if (!std::isfinite(v)) return nullptr;
+  return std::strtod(num(v).c_str(), nullptr);
 }
 
 struct GroupError {
@@ -63,72 +60,87 @@ std::vector<GroupError> group_errors(const Comparison& cmp, const ClosureResult&
   return g;
 }
 
-std::string strengths_json(const std::map<std::string, double>& s) {
-  std::string o = "{";
-  for (const auto& kv : s) o += (o.size() > 1 ? ", " : "") + json_string(kv.first) + ": " + num(kv.second);
-  return o + "}";
+Json strengths_json(const std::map<std::string, double>& s) {
+  Json o = Json::object();
+  for (const auto& kv : s) o[kv.first] = jnum(kv.second);
+  return o;
 }
 
 }  // namespace
 
+void make_folder(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (!std::filesystem::is_directory(dir))
+    throw ClosureError(dir + ": cannot create the folder" + (ec ? " (" + ec.message() + ")" : ""));
+}
+
+void write_json(const std::string& path, const Json& j) {
+  std::ofstream f(path);
+  if (!f) throw ClosureError(path + ": cannot write");
+  // error_handler replace: a message with a stray non-UTF-8 byte (from a model's log) must not lose the report
+  f << j.dump(2, ' ', false, Json::error_handler_t::replace) << "\n";
+  if (!f) throw ClosureError(path + ": cannot write");
+}
+
 void write_report(const std::string& out_dir, const Setup& setup, const MeasuredData& data,
                   const ClosureAnalysis& analysis, const ClosureResult& r, const ReportContext& ctx) {
   const Comparison& cmp = analysis.comparison();
-  std::system(("mkdir -p '" + out_dir + "'").c_str());
+  make_folder(out_dir);
   const auto groups = group_errors(cmp, r);
 
   // ---- JSON ----
-  std::ofstream j(out_dir + "/closure_report.json");
-  if (!j) throw ClosureError(out_dir + "/closure_report.json: cannot write");
-  j << "{\n  \"setup\": " << json_string(setup.name) << ",\n  \"setup_file\": " << json_string(setup.file)
-    << ",\n  \"data\": " << json_string(ctx.data_file) << ",\n  \"command\": " << json_string(ctx.tool_command)
-    << ",\n  \"params\": {";
-  bool first = true;
-  for (const auto& kv : setup.params) {
-    j << (first ? "" : ", ") << json_string(kv.first) << ": " << json_string(kv.second);
-    first = false;
-  }
-  j << "},\n  \"seeds\": [";
-  for (size_t i = 0; i < setup.search.seeds.size(); ++i) j << (i ? ", " : "") << setup.search.seeds[i];
-  j << "],\n  \"abscissa\": " << json_string(setup.abscissa_data + " [" + setup.abscissa_unit + "]")
-    << ",\n  \"compared_range_end\": " << num(cmp.x_cut()) << ",\n  \"n_compared\": " << r.n
-    << ",\n  \"criterion\": " << json_string(setup.search.criterion)
-    << ",\n  \"chi2_before\": " << num(r.chi2_before) << ",\n  \"chi2_after\": " << num(r.chi2_after)
-    << ",\n  \"noise_limit_chi2\": " << num(r.noise_limit) << ",\n  \"verdict\": " << json_string(r.verdict)
-    << ",\n  \"message\": " << json_string(r.message) << ",\n  \"effect_added\": " << json_string(r.best)
-    << ",\n  \"strength_fitted\": " << (r.best.empty() ? "null" : num(r.s_fit)) << ",\n  \"fit_points\": [";
-  for (size_t i = 0; i < r.fit_points.size(); ++i)
-    j << (i ? ", " : "") << "{\"strength\": " << num(r.fit_points[i].s) << ", \"chi2\": " << num(r.fit_points[i].chi2)
-      << "}";
-  j << "],\n  \"candidates\": [\n";
+  Json j;
+  j["setup"] = setup.name;
+  j["setup_file"] = setup.file;
+  j["data"] = ctx.data_file;
+  j["command"] = ctx.tool_command;
+  j["params"] = Json::object();
+  for (const auto& kv : setup.params) j["params"][kv.first] = kv.second;
+  j["seeds"] = setup.search.seeds;
+  j["abscissa"] = setup.abscissa_data + " [" + setup.abscissa_unit + "]";
+  j["compared_range_end"] = jnum(cmp.x_cut());
+  j["n_compared"] = r.n;
+  j["criterion"] = setup.search.criterion;
+  j["chi2_before"] = jnum(r.chi2_before);
+  j["chi2_after"] = jnum(r.chi2_after);
+  j["noise_limit_chi2"] = jnum(r.noise_limit);
+  j["verdict"] = r.verdict;
+  j["message"] = r.message;
+  j["effect_added"] = r.best;
+  j["strength_fitted"] = r.best.empty() ? Json(nullptr) : jnum(r.s_fit);
+  j["fit_points"] = Json::array();
+  for (const auto& p : r.fit_points) j["fit_points"].push_back({{"strength", jnum(p.s)}, {"chi2", jnum(p.chi2)}});
+  j["candidates"] = Json::array();
   for (size_t i = 0; i < r.candidates.size(); ++i) {
     const auto& c = r.candidates[i];
-    j << "    {\"rank\": " << i + 1 << ", \"name\": " << json_string(c.name) << ", \"var\": " << json_string(c.var)
-      << ", \"unit\": " << json_string(c.unit) << ", \"probe\": " << num(c.probe)
-      << ", \"signature_snr\": " << num(c.signature_snr) << ", \"strength_linearised\": " << num(c.s_lin) << ", \"strength_std_error\": " << num(c.s_std) << ", \"strength_packing_equivalent\": " << num(c.s_pack)
-      << ", \"chi2_linearised\": " << num(c.chi2_lin) << ", \"chi2_probe_runs\": " << num(c.chi2_probe)
-      << ", \"delta_" << setup.search.criterion << "\": " << num(c.delta_ic) << "}"
-      << (i + 1 < r.candidates.size() ? "," : "") << "\n";
+    j["candidates"].push_back({{"rank", i + 1}, {"name", c.name}, {"var", c.var}, {"unit", c.unit},
+                               {"probe", jnum(c.probe)}, {"signature_snr", jnum(c.signature_snr)},
+                               {"strength_linearised", jnum(c.s_lin)}, {"strength_std_error", jnum(c.s_std)},
+                               {"strength_packing_equivalent", jnum(c.s_pack)}, {"chi2_linearised", jnum(c.chi2_lin)},
+                               {"chi2_probe_runs", jnum(c.chi2_probe)},
+                               {"delta_" + setup.search.criterion, jnum(c.delta_ic)}});
   }
-  j << "  ],\n  \"joint_linearised_strengths\": {";
+  j["joint_linearised_strengths"] = Json::object();
   for (size_t i = 0; i < setup.effects.size() && i < static_cast<size_t>(r.joint_strengths.size()); ++i)
-    j << (i ? ", " : "") << json_string(setup.effects[i].name) << ": " << num(r.joint_strengths[i]);
-  j << "},\n  \"errors\": [\n";
-  for (size_t i = 0; i < groups.size(); ++i) {
-    const auto& g = groups[i];
-    j << "    {\"name\": " << json_string(g.name) << ", \"n\": " << g.n << ", \"wrms_before\": " << num(g.wrms_before)
-      << ", \"wrms_after\": " << num(g.wrms_after);
-    if (g.feature)
-      j << ", \"data\": " << num(g.data) << ", \"model_before\": " << num(g.before) << ", \"model_after\": "
-        << num(g.after) << ", \"sigma\": " << num(g.sigma);
-    j << "}" << (i + 1 < groups.size() ? "," : "") << "\n";
+    j["joint_linearised_strengths"][setup.effects[i].name] = jnum(r.joint_strengths[i]);
+  j["errors"] = Json::array();
+  for (const auto& g : groups) {
+    Json e = {{"name", g.name}, {"n", g.n}, {"wrms_before", jnum(g.wrms_before)}, {"wrms_after", jnum(g.wrms_after)}};
+    if (g.feature) {
+      e["data"] = jnum(g.data);
+      e["model_before"] = jnum(g.before);
+      e["model_after"] = jnum(g.after);
+      e["sigma"] = jnum(g.sigma);
+    }
+    j["errors"].push_back(e);
   }
-  j << "  ],\n  \"strengths_after\": " << strengths_json(r.after.strengths) << ",\n  \"wall_seconds\": "
-    << num(ctx.wall_seconds) << ",\n  \"runs_done\": " << ctx.runs_done << ",\n  \"runs_reused\": "
-    << ctx.runs_reused;
-  if (!ctx.extra_json.empty()) j << ",\n  " << ctx.extra_json;
-  j << "\n}\n";
-  j.close();
+  j["strengths_after"] = strengths_json(r.after.strengths);
+  j["wall_seconds"] = jnum(ctx.wall_seconds);
+  j["runs_done"] = ctx.runs_done;
+  j["runs_reused"] = ctx.runs_reused;
+  for (const auto& kv : ctx.extra.items()) j[kv.key()] = kv.value();
+  write_json(out_dir + "/closure_report.json", j);
 
   // ---- Markdown ----
   std::ofstream m(out_dir + "/closure_report.md");

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "closure_error.h"
+#include "substitute.h"
 
 namespace closure {
 namespace {
@@ -24,20 +25,11 @@ std::string where(const ConfigFile& c, int line) { return c.file + ":" + std::to
 
 // Environment variables in ${NAME} form (for paths such as ${DSPILE_LMP}); other ${...} stay for the runner.
 std::string expand_env(const std::string& s) {
-  std::string out;
-  size_t i = 0;
-  while (i < s.size()) {
-    size_t a = s.find("${", i);
-    if (a == std::string::npos) { out += s.substr(i); break; }
-    size_t b = s.find('}', a);
-    if (b == std::string::npos) { out += s.substr(i); break; }
-    std::string name = s.substr(a + 2, b - a - 2);
+  return substitute(s, [](const std::string& name) -> std::optional<std::string> {
     const char* v = std::getenv(name.c_str());
-    out += s.substr(i, a - i);
-    out += v ? std::string(v) : s.substr(a, b - a + 1);
-    i = b + 1;
-  }
-  return out;
+    if (!v) return std::nullopt;
+    return std::string(v);
+  });
 }
 
 std::string dir_of(const std::string& path) {
