@@ -28,7 +28,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
-from dspile_checks import LMP, SHELLFE, SRC, MPIEXEC, check, exit_code, failures, run as run_guarded  # noqa: E402
+from dspile_checks import LMP, SHELLFE, SRC, MPIEXEC, check, exit_code, failures, run as run_guarded, vtk_array  # noqa: E402
 
 # What these runs check (coupling, rank count, effects) does not depend on the mesh or the way the specimen is
 # made, so they keep the set-up they were built with: 6 x 20 = 120 elements per sheet pile instead of in.hload's
@@ -54,14 +54,9 @@ def csv_rows(path):
 
 
 def vtp_points(path):
-    """id -> (x, y, z) from LIGGGHTS' ASCII custom/vtk dump."""
-    text = open(path).read()
-    def array(name):
-        m = re.search(r'<DataArray[^>]*Name="%s"[^>]*>(.*?)</DataArray>' % name, text, re.S)
-        return m.group(1).split()
-    m = re.search(r'<Points>\s*<DataArray[^>]*>(.*?)</DataArray>', text, re.S)
-    xyz = [float(v) for v in m.group(1).split('<')[0].split()]  # numbers before any <InformationKey> child
-    ids = [int(v) for v in array('id')]
+    """id -> (x, y, z) from LIGGGHTS' custom/vtk dump, read by VTK's own reader."""
+    xyz = vtk_array(path, 'Points')
+    ids = [int(v) for v in vtk_array(path, 'id')]
     return {i: tuple(xyz[3 * k:3 * k + 3]) for k, i in enumerate(ids)}
 
 

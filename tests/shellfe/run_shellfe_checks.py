@@ -13,6 +13,9 @@ import sys
 import tempfile
 import xml.etree.ElementTree as ET
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
+from dspile_checks import read_vtk, vtk_array  # noqa: E402
+
 exe = os.environ.get('DSPILE_SHELLFE')
 mpiexec = os.environ.get('DSPILE_MPIEXEC', 'mpirun').split()
 failures = []
@@ -90,21 +93,13 @@ output {prefix}
             check(ok, f'{prefix}: {ds.get("file")} is a VTK unstructured grid with 110 points, 80 quads and the fields')
         rows = open(os.path.join(d, prefix + '_reactions.csv')).read().strip().splitlines()
         check(len(rows) == 5 and rows[0].startswith('step,time'), f'{prefix}: reaction CSV has header + 4 rows')
-    # read the last step back with VTK's own reader (the system Python's vtk module, if installed)
-    reader = """
-import sys, vtk
-r = vtk.vtkXMLUnstructuredGridReader(); r.SetFileName(sys.argv[1]); r.Update()
-g = r.GetOutput(); u = g.GetPointData().GetArray('displacement')
-print(g.GetNumberOfPoints(), g.GetNumberOfCells(), max(u.GetTuple3(i)[0] for i in range(g.GetNumberOfPoints())))
-"""
-    py = '/usr/bin/python3'
-    if os.path.exists(py) and subprocess.run([py, '-c', 'import vtk'], capture_output=True).returncode == 0:
-        r = subprocess.run([py, '-c', reader, os.path.join(d, 'pair_np2_0003.vtu')], capture_output=True, text=True)
-        got = r.stdout.split()
-        check(r.returncode == 0 and got[:2] == ['110', '80'] and abs(float(got[2]) - 0.015) < 1e-12,
-              f'VTK reader reads pair_np2_0003.vtu back: {r.stdout.strip()} (points, cells, max ux = 0.015)')
-    else:
-        print('note: no Python vtk module; VTK read-back skipped')
+    # read the last step back with VTK's own reader (python3-vtk9; without it this fails, it is not skipped)
+    last = os.path.join(d, 'pair_np2_0003.vtu')
+    grid = read_vtk(last)
+    ux = vtk_array(last, 'displacement')[0::3]
+    check(grid.GetNumberOfPoints() == 110 and grid.GetNumberOfCells() == 80 and abs(max(ux) - 0.015) < 1e-12,
+          f'VTK reader reads pair_np2_0003.vtu back: {grid.GetNumberOfPoints()} {grid.GetNumberOfCells()} {max(ux)}'
+          ' (points, cells, max ux = 0.015)')
     EI = 7e10 * 5e-4**3 * 0.06 / 12
     beam, plate = 2 * 12 * EI * 0.015 / 0.16**3, 2 * 12 * EI / 0.91 * 0.015 / 0.16**3
     check(abs(results[1] - results[2]) < 1e-8 * abs(results[1]), f'pair reaction 1 rank {results[1]:.8f} N = 2 ranks {results[2]:.8f} N')

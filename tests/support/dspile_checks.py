@@ -3,19 +3,16 @@
 The programs under test come from the environment CTest gives every test (tests/support/DspileTesting.cmake):
 DSPILE_LMP, DSPILE_SHELLFE, DSPILE_SOURCE_DIR, DSPILE_MPIEXEC. `check` prints one ok/FAIL line per assertion and
 records the failures; `exit_code()` is the script's exit status. `run` runs a command with a guard time, so that
-a hanging run fails the test instead of stalling CTest. `vtk_array` reads a Float64 array of a VTK XML file as the
-VTK library writes it (binary, base64, raw or zlib-compressed), for the .vtu/.vtp outputs.
+a hanging run fails the test instead of stalling CTest. `vtk_array` reads a point array of a .vtu/.vtp output with VTK's
+own reader (python3-vtk9).
 
     sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
     from dspile_checks import LMP, MPIEXEC, check, exit_code, run
 """
-import base64
 import os
 import shlex
-import struct
 import subprocess
 import time
-import zlib
 
 LMP = os.environ.get('DSPILE_LMP')
 SHELLFE = os.environ.get('DSPILE_SHELLFE')
@@ -46,28 +43,31 @@ def run(cmd, cwd, guard, env=None):
         return None, out + '\n(timeout after %.0f s)' % guard, time.time() - t0
 
 
+def read_vtk(path):
+    """The data set of a VTK XML file, read by VTK's own reader (python3-vtk9, installed by
+    scripts/install-deps.sh): .vtp as poly data, anything else as an unstructured grid. Without the vtk module
+    this raises ImportError, so a test that reads VTK output fails instead of passing unread."""
+    import vtk
+    reader = vtk.vtkXMLPolyDataReader() if path.endswith('.vtp') else vtk.vtkXMLUnstructuredGridReader()
+    reader.SetFileName(path)
+    reader.Update()
+    grid = reader.GetOutput()
+    if grid is None or grid.GetNumberOfPoints() == 0:
+        raise ValueError(f'{path}: VTK read no points')
+    return grid
+
+
 def vtk_array(path, name):
-    """DataArray `name` (Float64 or Float32) of a VTK XML file ('Points' for the point coordinates), flat tuple."""
-    text = open(path).read()
-    zlib_ = 'vtkZLibDataCompressor' in text
-    i = text.index('<Points>') if name == 'Points' else text.index(f'Name="{name}"')
-    i = text.index('<DataArray', i) if name == 'Points' else i
-    tag = text[i:text.index('>', i)]
-    fmt, item = ('f', 4) if 'Float32' in tag else ('d', 8)
-    data = text[text.index('>', i) + 1:text.index('</DataArray>', i)].strip()
-    if not zlib_:
-        raw = base64.b64decode(data)
-        n = struct.unpack('<I', raw[:4])[0]
-        payload = raw[4:4 + n]
+    """Array `name` of a VTK XML file ('Points' for the point coordinates; point data first, then cell data), as
+    a flat tuple of floats (x0, y0, z0, x1, ... for vectors)."""
+    from vtk.util.numpy_support import vtk_to_numpy
+    grid = read_vtk(path)
+    if name == 'Points':
+        data = grid.GetPoints().GetData()
     else:
-        first = base64.b64decode(data[:8])
-        nblocks = struct.unpack('<I', first[:4])[0]
-        hlen = 4 * (3 + nblocks)
-        hchars = 4 * ((hlen + 2) // 3)
-        header = struct.unpack(f'<{3 + nblocks}I', base64.b64decode(data[:hchars])[:hlen])
-        comp = base64.b64decode(data[hchars:])
-        payload, pos = b'', 0
-        for size in header[3:]:
-            payload += zlib.decompress(comp[pos:pos + size])
-            pos += size
-    return struct.unpack(f'<{len(payload) // item}{fmt}', payload)
+        data = grid.GetPointData().GetArray(name)
+        if data is None:
+            data = grid.GetCellData().GetArray(name)
+    if data is None:
+        raise KeyError(f'{path}: no array {name!r}')
+    return tuple(float(v) for v in vtk_to_numpy(data).ravel())
