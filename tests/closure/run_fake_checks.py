@@ -5,7 +5,7 @@
 2. data without an effect get none;  3. an effect outside the catalog ends unexplained;
 4. a repeated analysis computes nothing (cache), a changed include file or model binary recomputes everything.
 
-usage: run_fake_checks.py DSPILE_CLOSURE
+usage: run_fake_checks.py DSPILE_CLOSURE   (the dspile-closure executable)
 """
 import json
 import os
@@ -14,24 +14,24 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
+from dspile_checks import arguments, check, exit_code  # noqa: E402
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 TOP = os.path.normpath(os.path.join(HERE, '..', '..'))
 SMALL = ['--set', 'N=300', '--set', 'eps_end=0.10', '--jobs', '2', '--set', 'search.seeds=10007 10009 10037 10039 10099 10103']
-results = []
-
-
-def check(name, ok, detail=''):
-    results.append(ok)
-    print(('ok   ' if ok else 'FAIL ') + name + (': ' + detail if detail else ''))
+CLOSURE = None   # the dspile-closure executable (command line)
 
 
 def tool(args, out):
-    r = subprocess.run([sys.argv[1]] + args + ['--out', out], capture_output=True, text=True)
+    r = subprocess.run([CLOSURE] + args + ['--out', out], capture_output=True, text=True)
     rep = os.path.join(out, 'closure_report.json')
     return r, (json.load(open(rep)) if os.path.exists(rep) else None)
 
 
 def main():
+    global CLOSURE
+    CLOSURE = arguments(__doc__, ('closure', {'help': 'the dspile-closure executable'})).closure
     tmp = tempfile.mkdtemp(prefix='closure_fake_')
     cfg = os.path.join(HERE, 'fake_triaxial.cfg')
     cache = os.path.join(tmp, 'cache')
@@ -42,21 +42,22 @@ def main():
         v = rep and rep['validation']
         check('undeclared %s = %s found' % (effect, strength), r.returncode == 0 and v and v['passed'],
               rep and 'named %s, strength %s, chi2 %.3g -> %.3g' % (rep['effect_added'], rep['strength_fitted'],
-                                                                     rep['chi2_before'], rep['chi2_after']) or r.stderr[-500:])
+                                                                     rep['chi2_before'], rep['chi2_after']) or r.stderr[-500:],
+              show=True)
     r, rep = tool(base + ['--effect', 'none', '--seed', '10079'], os.path.join(tmp, 'none'))
     check('control gets no effect', r.returncode == 0 and rep and rep['validation']['passed'],
           rep and 'verdict %s, chi2 %.3g, noise level %.3g' % (rep['verdict'], rep['chi2_before'],
-                                                              rep['noise_limit_chi2']) or r.stderr[-500:])
+                                                              rep['noise_limit_chi2']) or r.stderr[-500:], show=True)
     r, rep = tool(base + ['--effect', 'hidden:eff_xkratio', '--strength', '0.6', '--seed', '10091'],
                   os.path.join(tmp, 'hidden'))
     check('out-of-catalog effect ends unexplained', r.returncode == 0 and rep and rep['validation']['passed'],
-          rep and 'verdict %s, best %s' % (rep['verdict'], rep['candidates'][0]['name']) or r.stderr[-500:])
+          rep and 'verdict %s, best %s' % (rep['verdict'], rep['candidates'][0]['name']) or r.stderr[-500:], show=True)
     check('figure written', os.path.getsize(os.path.join(tmp, 'hidden', 'closure.png')) > 10000)
 
     # cache: the same analysis again runs nothing
     r, rep = tool(base + ['--effect', 'none', '--seed', '10079'], os.path.join(tmp, 'none_again'))
     check('repeated analysis reuses every run', rep and rep['runs_done'] == 0 and rep['runs_reused'] > 0,
-          rep and 'done %d reused %d' % (rep['runs_done'], rep['runs_reused']) or r.stderr[-500:])
+          rep and 'done %d reused %d' % (rep['runs_done'], rep['runs_reused']) or r.stderr[-500:], show=True)
 
     # cache invalidation: a private copy of the inputs and the model; change an include, then the "binary"
     priv = os.path.join(tmp, 'priv')
@@ -74,15 +75,14 @@ def main():
     r, second = tool(run, os.path.join(priv, 'o2'))
     check('changed include file: nothing reused', second and second['runs_done'] == first['runs_done'],
           second and 'done %d reused %d (first analysis: done %d)' % (second['runs_done'], second['runs_reused'], first['runs_done'])
-          or r.stderr[-500:])
+          or r.stderr[-500:], show=True)
     with open(os.path.join(priv, 'fake_lmp.py'), 'a') as f:
         f.write('# another build of the model binary\n')
     r, third = tool(run, os.path.join(priv, 'o3'))
     check('changed model binary: nothing reused', third and third['runs_done'] == first['runs_done'],
-          third and 'done %d reused %d' % (third['runs_done'], third['runs_reused']) or r.stderr[-500:])
+          third and 'done %d reused %d' % (third['runs_done'], third['runs_reused']) or r.stderr[-500:], show=True)
     shutil.rmtree(tmp, ignore_errors=True)
-    print('%d passed, %d failed' % (sum(results), len(results) - sum(results)))
-    return 0 if all(results) else 1
+    return exit_code()
 
 
 if __name__ == '__main__':

@@ -16,33 +16,32 @@ import subprocess
 import sys
 import tempfile
 
-src = os.environ.get('DSPILE_SOURCE_DIR', os.path.normpath(os.path.join(os.path.dirname(__file__), '..', '..')))
-data_dir = os.environ.get('DSPILE_DATA_DIR', os.path.join(src, 'data'))
-lmp = os.environ.get('DSPILE_LMP', os.path.join(src, 'build', 'lmp'))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
+from dspile_checks import DATA as data_dir, LMP, SRC as src, arguments, check, exit_code  # noqa: E402
+
+closure = arguments(__doc__, ('closure', {'help': 'the dspile-closure executable'})).closure
+lmp = LMP or os.path.join(src, 'build', 'lmp')
 out = tempfile.mkdtemp(prefix='closure_reduced_')
 common = ['--setup', os.path.join(src, 'closure', 'setups', 'triaxial.cfg'),
           '--data', os.path.join(data_dir, 'toyoura_triaxial_49kPa_dense.csv'),
           '--cache', os.environ.get('DSPILE_CLOSURE_CACHE', os.path.join(out, 'cache')), '--jobs', '2', '--grid', '0.25',
           '--set', 'lmp=' + lmp, '--set', 'N=300', '--set', 'eps_end=0.06',
           '--set', 'effects=contact_stiffness,shape_rolling']
-results = []
 
 
-def case(name, args, check):
+def case(name, args, criterion):
     d = os.path.join(out, name)
-    r = subprocess.run([sys.argv[1], 'validate'] + common + args + ['--out', d], capture_output=True, text=True)
+    r = subprocess.run([closure, 'validate'] + common + args + ['--out', d], capture_output=True, text=True)
     rep_path = os.path.join(d, 'closure_report.json')
     if not os.path.exists(rep_path):
-        print('FAIL %s: no report (exit %d)\n%s' % (name, r.returncode, r.stderr[-2000:]))
-        results.append(False)
+        check(name, False, 'no report (exit %d)\n%s' % (r.returncode, r.stderr[-2000:]))
         return
     rep = json.load(open(rep_path))
-    ok, detail = check(rep)
+    ok, detail = criterion(rep)
     ok = ok and r.returncode in (0, 2)   # 2: one of the tool's own validation checks failed (reported below)
-    results.append(ok)
-    print('%s %s: %s; verdict %s, chi2 %.4g -> %.4g (noise level %.4g), %d runs, %.0f s' % (
-        'ok  ' if ok else 'FAIL', name, detail, rep['verdict'], rep['chi2_before'], rep['chi2_after'],
-        rep['noise_limit_chi2'], rep['runs_done'], rep['wall_seconds']))
+    check(name, ok, '%s; verdict %s, chi2 %.4g -> %.4g (noise level %.4g), %d runs, %.0f s' % (
+        detail, rep['verdict'], rep['chi2_before'], rep['chi2_after'], rep['noise_limit_chi2'], rep['runs_done'],
+        rep['wall_seconds']), show=True)
     print(open(os.path.join(d, 'closure_report.md')).read())
 
 
@@ -69,5 +68,4 @@ case('undeclared_stiffness', ['--effect', 'contact_stiffness', '--strength', str
                               '--noise-seed', '5'], stiffness_found)
 case('control_none', ['--effect', 'none', '--seed', '10067', '--noise-seed', '4'],
      lambda r: (r['effect_added'] == '', 'added "%s"' % r['effect_added']))
-print('%d passed, %d failed' % (sum(results), len(results) - sum(results)))
-sys.exit(0 if all(results) else 1)
+sys.exit(exit_code())

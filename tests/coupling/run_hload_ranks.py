@@ -17,7 +17,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
-from dspile_checks import LMP, SHELLFE, SRC, MPIEXEC, check, exit_code, failures, run as run_guarded  # noqa: E402
+from dspile_checks import LMP, SHELLFE, SRC, MPIEXEC, arguments, check, exit_code, failures, run as run_guarded  # noqa: E402
 
 # What these runs check (coupling, rank count, effects) does not depend on the mesh or the way the specimen is
 # made, so they keep the set-up they were built with: 6 x 20 = 120 elements per sheet pile instead of in.hload's
@@ -27,8 +27,9 @@ from dspile_checks import LMP, SHELLFE, SRC, MPIEXEC, check, exit_code, failures
 # particles beyond the 600 s guard on a loaded machine). coupling_hload_specimen checks in.hload's own specimen.
 TEST_SETUP = ['-var', 'div_w', '6', '-var', 'div_h', '20', '-var', 'prep_method', 'walls', '-var', 'gravity', '0']
 
-N = sys.argv[1] if len(sys.argv) > 1 else '800'
-D_END = sys.argv[2] if len(sys.argv) > 2 else '0.002'
+ARGS = arguments(__doc__, ('n', {'nargs': '?', 'default': '800', 'help': 'particles'}),
+                 ('d_end', {'nargs': '?', 'default': '0.002', 'help': 'head displacement [m]'}))
+N, D_END = ARGS.n, ARGS.d_end
 SEEDS = {'A': 32452843, 'B': 49979687, 'C': 67867967, 'D': 15485863, 'E': 86028121}   # primes > 10000 (LIGGGHTS)
 T_995 = {4: 4.604}   # Student t, 0.995 quantile, by degrees of freedom
 GUARD = 600.0

@@ -28,7 +28,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
-from dspile_checks import LMP, SHELLFE, SRC, MPIEXEC, check, exit_code, failures, run as run_guarded, vtk_array  # noqa: E402
+from dspile_checks import LMP, SHELLFE, SRC, MPIEXEC, arguments, check, exit_code, failures, run as run_guarded, vtk_array  # noqa: E402
 
 # What these runs check (coupling, rank count, effects) does not depend on the mesh or the way the specimen is
 # made, so they keep the set-up they were built with: 6 x 20 = 120 elements per sheet pile instead of in.hload's
@@ -38,9 +38,10 @@ from dspile_checks import LMP, SHELLFE, SRC, MPIEXEC, check, exit_code, failures
 # particles beyond the 600 s guard on a loaded machine). coupling_hload_specimen checks in.hload's own specimen.
 TEST_SETUP = ['-var', 'div_w', '6', '-var', 'div_h', '20', '-var', 'prep_method', 'walls', '-var', 'gravity', '0']
 
-N = sys.argv[1] if len(sys.argv) > 1 else '1000'
-D_END = float(sys.argv[2]) if len(sys.argv) > 2 else 0.003  # m
-NP = sys.argv[3] if len(sys.argv) > 3 else '2'
+ARGS = arguments(__doc__, ('n', {'nargs': '?', 'default': '1000', 'help': 'particles'}),
+                 ('d_end', {'nargs': '?', 'type': float, 'default': 0.003, 'help': 'head displacement [m]'}),
+                 ('np', {'nargs': '?', 'default': '2', 'help': 'DEM ranks'}))
+N, D_END, NP = ARGS.n, ARGS.d_end, ARGS.np
 V_HEAD, DT, P_CONF, COUPLE_EVERY = 0.05, 4.0e-6, 50000.0, 50   # in.hload / hload_plates_shell.in defaults
 H_SAND = 0.16                                                 # m, in.hload H: the sand is below
 ROWS = 30                                                     # output rows and plate snapshots

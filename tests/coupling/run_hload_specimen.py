@@ -31,7 +31,7 @@ import tempfile
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
-from dspile_checks import LMP, SRC, MPIEXEC, check, exit_code, failures, run as run_guarded  # noqa: E402
+from dspile_checks import LMP, SRC, MPIEXEC, arguments, check, exit_code, failures, run as run_guarded  # noqa: E402
 
 TOL_SECTION = 0.02   # of the top force: the out-of-balance force left after the hold (measured: 0.1 % at 10000 particles,
                      # up to 1.1 % at 2000 x36; a missing contact or wall would leave far more)
@@ -197,13 +197,16 @@ GRAVITY = 9.81   # m/s2: in.hload's default `gravity`, passed to the run explici
 
 def main():
     global GRAVITY
-    if len(sys.argv) > 2 and sys.argv[1] == '--analyse':
-        out = sys.argv[2]
-        GRAVITY = float(sys.argv[3]) if len(sys.argv) > 3 else GRAVITY
-        analyse(out)
+    a = arguments(__doc__, ('--analyse', {'nargs': '+', 'metavar': ('OUT', 'GRAVITY'),
+                                          'help': 'only check the output folder OUT of an earlier run (made with '
+                                                  'gravity GRAVITY, default %g)' % GRAVITY}),
+                  ('n', {'nargs': '?', 'default': '1500', 'help': 'particles'}),
+                  ('psd', {'nargs': '?', 'default': 'toyoura_psd_x36', 'help': 'size distribution'}))
+    if a.analyse:
+        GRAVITY = float(a.analyse[1]) if len(a.analyse) > 1 else GRAVITY
+        analyse(a.analyse[0])
         return exit_code()
-    n = sys.argv[1] if len(sys.argv) > 1 else '1500'
-    psd = sys.argv[2] if len(sys.argv) > 2 else 'toyoura_psd_x36'
+    n, psd = a.n, a.psd
     out = tempfile.mkdtemp(prefix='hload_specimen_')
     cmd = MPIEXEC + ['-np', '1', LMP, '-in', os.path.join(SRC, 'inputs', 'in.hload'), '-log', 'log.lammps',
                      '-var', 'inputs', os.path.join(SRC, 'inputs'), '-var', 'out', out, '-var', 'plates', 'rigid',
@@ -215,7 +218,8 @@ def main():
     if rc != 0:
         return exit_code()
     analyse(out)
-    print('PASS' if not failures else 'FAILED: ' + '; '.join(failures))
+    if failures:
+        print('FAILED: ' + '; '.join(failures))
     return exit_code()
 
 

@@ -21,7 +21,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
-from dspile_checks import LMP, SHELLFE, SRC, MPIEXEC, check, exit_code, failures, run as run_guarded  # noqa: E402
+from dspile_checks import LMP, SHELLFE, SRC, MPIEXEC, arguments, check, exit_code, failures, run as run_guarded  # noqa: E402
 
 INPUT = os.path.join(SRC, 'tests', 'coupling', 'in.interval_convergence')
 EVERY = [200, 100, 50, 25, 5]   # DEM steps per exchange; the last one is the reference
@@ -46,6 +46,7 @@ def run(every, top):
 
 
 def main():
+    arguments(__doc__)
     top = tempfile.mkdtemp(prefix='interval_convergence_')
     curves = {e: run(e, top) for e in EVERY}
     if any(v is None for v in curves.values()):

@@ -25,22 +25,16 @@ import sys
 import tempfile
 import time
 
-SRC = os.environ.get('DSPILE_SOURCE_DIR', os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..')))
-LMP = os.environ.get('DSPILE_LMP', os.path.join(SRC, 'build', 'lmp'))
-INPUTS = os.path.join(SRC, 'inputs')
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
+from dspile_checks import INPUTS, LMP, SRC, arguments, check, exit_code, failures  # noqa: E402
+
+LMP = LMP or os.path.join(SRC, 'build', 'lmp')
 TABLE = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'bad_variables.table')
 NAMES = ['in.hload', 'in.triaxial', 'in.density']
 TIMEOUT = float(os.environ.get('DSPILE_ERROR_TIMEOUT', '30'))
 INDEX_RE = re.compile(r'^\s*variable\s+(\S+)\s+index\b')
 
-failures = []
 unchecked = set()   # inputs without the check_variables line: their bad values are not run (they would run on)
-
-
-def check(what, ok, detail=''):
-    print(('ok   ' if ok else 'FAIL ') + what + ('' if ok or not detail else '\n     ' + detail))
-    if not ok:
-        failures.append(what)
 
 
 def read_vars_table(name):
@@ -202,18 +196,20 @@ def run_cases(cases, scripts, each, np2):
 
 
 def main():
-    args = sys.argv[1:]
-    each = '--each' in args
+    a = arguments(__doc__, ('--each', {'action': 'store_true', 'help': 'every bad-value case a run of its own'}),
+                  ('--np2', {'action': 'store_true', 'help': 'also one run on 2 MPI ranks'}),
+                  ('--script', {'action': 'append', 'default': [], 'metavar': 'INPUT=PATH',
+                                'help': 'run PATH instead of inputs/INPUT'}))
     scripts = {}
-    for i, a in enumerate(args):
-        if a == '--script' and i + 1 < len(args):
-            k, _, v = args[i + 1].partition('=')
-            scripts[k] = os.path.abspath(v)
+    for spec in a.script:
+        k, _, v = spec.partition('=')
+        scripts[k] = os.path.abspath(v)
     cases = read_cases()
     check_tables(cases, scripts)
-    run_cases(cases, scripts, each, '--np2' in args)
-    print('PASS' if not failures else f'FAILED ({len(failures)}): ' + '; '.join(failures))
-    return 1 if failures else 0
+    run_cases(cases, scripts, a.each, a.np2)
+    if failures:
+        print(f'FAILED ({len(failures)}): ' + '; '.join(failures))
+    return exit_code()
 
 
 if __name__ == '__main__':

@@ -11,9 +11,9 @@ import os
 import subprocess
 import sys
 
-LMP = os.environ['DSPILE_LMP']
-MPIEXEC = os.environ.get('DSPILE_MPIEXEC', 'mpirun --oversubscribe').split()
-SRC = os.environ['DSPILE_SOURCE_DIR']
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
+from dspile_checks import LMP, MPIEXEC, SRC, arguments, check, exit_code, need  # noqa: E402
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
@@ -40,15 +40,15 @@ def thermo_lines(text):
 
 
 def main():
-    stock = sys.argv[1]
-    checks = []
+    stock = arguments(__doc__, ('stock', {'help': 'the stock LIGGGHTS executable (/usr/bin/liggghts)'})).stock
+    need(LMP, 'DSPILE_LMP')
     inp = os.path.join(HERE, 'in.stock_pour')
     a = thermo_lines(run([stock, '-in', inp, '-log', 'none'], 'stock'))
     b = thermo_lines(run([LMP, '-in', inp, '-log', 'none'], 'lmp'))
-    checks.append(('lmp and stock liggghts: identical thermo output', a == b and len(a) > 5,
-                   f'{len(a)} rows; last stock {a[-1] if a else None}, lmp {b[-1] if b else None}'))
+    check('lmp and stock liggghts: identical thermo output', a == b and len(a) > 5,
+          f'{len(a)} rows; last stock {a[-1] if a else None}, lmp {b[-1] if b else None}', show=True)
     same = filecmp.cmp('stock/final.dump', 'lmp/final.dump', shallow=False)
-    checks.append(('lmp and stock liggghts: identical final particle states', same, 'final.dump'))
+    check('lmp and stock liggghts: identical final particle states', same, 'final.dump', show=True)
     for ranks in (1, 2):
         outs = []
         for k in range(2):
@@ -59,12 +59,8 @@ def main():
             outs.append(out)
         for f in ('triaxial.csv', 'packing.data'):
             same = filecmp.cmp(os.path.join(outs[0], f), os.path.join(outs[1], f), shallow=False)
-            checks.append((f'{ranks} rank(s): same input and seed twice give a bit-identical {f}', same, f))
-    failed = sum(0 if ok else 1 for _, ok, _ in checks)
-    for name, ok, detail in checks:
-        print(f'{"ok  " if ok else "FAIL"} {name}: {detail}')
-    print(f'{len(checks) - failed} passed, {failed} failed')
-    return 1 if failed else 0
+            check(f'{ranks} rank(s): same input and seed twice give a bit-identical {f}', same, f, show=True)
+    return exit_code()
 
 
 if __name__ == '__main__':

@@ -14,21 +14,11 @@ import tempfile
 import xml.etree.ElementTree as ET
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
-from dspile_checks import read_vtk, vtk_array  # noqa: E402
-
-exe = os.environ.get('DSPILE_SHELLFE')
-mpiexec = os.environ.get('DSPILE_MPIEXEC', 'mpirun').split()
-failures = []
-
-
-def check(cond, what):
-    print(('ok   ' if cond else 'FAIL ') + what)
-    if not cond:
-        failures.append(what)
+from dspile_checks import MPIEXEC, SHELLFE, arguments, check, exit_code, need, read_vtk, vtk_array  # noqa: E402
 
 
 def run(inp, np=1, cwd=None):
-    cmd = mpiexec + ['-np', str(np), exe, inp]
+    cmd = MPIEXEC + ['-np', str(np), need(SHELLFE, 'DSPILE_SHELLFE'), inp]
     r = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd, timeout=300)
     if r.returncode != 0:
         print(r.stdout, r.stderr)
@@ -43,6 +33,7 @@ def value(out, pattern):
     return [float(g) for g in m.groups()]
 
 
+arguments(__doc__)
 with tempfile.TemporaryDirectory() as d:
     # 1. pressure on a cantilever plate (nu = 0: strip = beam)
     E, t, b, L, p = 7e10, 2e-3, 0.05, 0.4, 1000.0
@@ -57,7 +48,8 @@ analysis static linear
     uz = value(out, r'max displacement ux \S+ uy \S+ uz (\S+)')[0]
     I = b * t**3 / 12
     ref = -p * b * L**4 / (8 * E * I)  # pressure acts against the normal (+z), so the strip bends to -z
-    check(abs(uz / ref - 1) < 0.01, f'pressure cantilever: tip {uz:.6e} vs q L^4/(8EI) = {ref:.6e} ({100*(uz/ref-1):+.3f} %)')
+    check(f'pressure cantilever: tip {uz:.6e} vs q L^4/(8EI) = {ref:.6e} ({100*(uz/ref-1):+.3f} %)',
+          abs(uz / ref - 1) < 0.01)
 
     # 2. paper plate pair, heads tied in X
     pair = """
@@ -82,7 +74,7 @@ output {prefix}
         results[np] = fa + fb
         pvd = ET.parse(os.path.join(d, prefix + '.pvd')).getroot()
         sets = pvd.findall('./Collection/DataSet')
-        check(len(sets) == 4, f'{prefix}: .pvd lists {len(sets)} data sets (initial + 3 steps)')
+        check(f'{prefix}: .pvd lists {len(sets)} data sets (initial + 3 steps)', len(sets) == 4)
         for ds in sets:
             f = os.path.join(d, ds.get('file'))
             ok = os.path.exists(f)
@@ -90,20 +82,22 @@ output {prefix}
                 head = open(f, 'rb').read().decode('latin-1')
                 ok = ('UnstructuredGrid' in head and 'NumberOfPoints="110"' in head and 'NumberOfCells="80"' in head
                       and all(n in head for n in ('displacement', 'rotation', 'membrane_force', 'bending_moment')))
-            check(ok, f'{prefix}: {ds.get("file")} is a VTK unstructured grid with 110 points, 80 quads and the fields')
+            check(f'{prefix}: {ds.get("file")} is a VTK unstructured grid with 110 points, 80 quads and the fields',
+                  ok)
         rows = open(os.path.join(d, prefix + '_reactions.csv')).read().strip().splitlines()
-        check(len(rows) == 5 and rows[0].startswith('step,time'), f'{prefix}: reaction CSV has header + 4 rows')
+        check(f'{prefix}: reaction CSV has header + 4 rows', len(rows) == 5 and rows[0].startswith('step,time'))
     # read the last step back with VTK's own reader (python3-vtk9; without it this fails, it is not skipped)
     last = os.path.join(d, 'pair_np2_0003.vtu')
     grid = read_vtk(last)
     ux = vtk_array(last, 'displacement')[0::3]
-    check(grid.GetNumberOfPoints() == 110 and grid.GetNumberOfCells() == 80 and abs(max(ux) - 0.015) < 1e-12,
-          f'VTK reader reads pair_np2_0003.vtu back: {grid.GetNumberOfPoints()} {grid.GetNumberOfCells()} {max(ux)}'
-          ' (points, cells, max ux = 0.015)')
+    check(f'VTK reader reads pair_np2_0003.vtu back: {grid.GetNumberOfPoints()} {grid.GetNumberOfCells()} {max(ux)}'
+          ' (points, cells, max ux = 0.015)',
+          grid.GetNumberOfPoints() == 110 and grid.GetNumberOfCells() == 80 and abs(max(ux) - 0.015) < 1e-12)
     EI = 7e10 * 5e-4**3 * 0.06 / 12
     beam, plate = 2 * 12 * EI * 0.015 / 0.16**3, 2 * 12 * EI / 0.91 * 0.015 / 0.16**3
-    check(abs(results[1] - results[2]) < 1e-8 * abs(results[1]), f'pair reaction 1 rank {results[1]:.8f} N = 2 ranks {results[2]:.8f} N')
-    check(beam * 0.99 < results[1] < plate * 1.01, f'pair reaction {results[1]:.4f} N between 2x12EId/L^3 (beam {beam:.4f}, plate {plate:.4f})')
+    check(f'pair reaction 1 rank {results[1]:.8f} N = 2 ranks {results[2]:.8f} N',
+          abs(results[1] - results[2]) < 1e-8 * abs(results[1]))
+    check(f'pair reaction {results[1]:.4f} N between 2x12EId/L^3 (beam {beam:.4f}, plate {plate:.4f})',
+          beam * 0.99 < results[1] < plate * 1.01)
 
-print(f'{len(failures)} failed')
-sys.exit(1 if failures else 0)
+sys.exit(exit_code())

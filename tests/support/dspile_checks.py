@@ -1,35 +1,66 @@
-"""Shared pieces of the scripted regression tests (tests/*/run_*.py).
+"""The one helper module of the Python regression tests (tests/*/*.py, run by CTest).
 
 The programs under test come from the environment CTest gives every test (tests/support/DspileTesting.cmake):
-DSPILE_LMP, DSPILE_SHELLFE, DSPILE_SOURCE_DIR, DSPILE_MPIEXEC. `check` prints one ok/FAIL line per assertion and
-records the failures; `exit_code()` is the script's exit status. `run` runs a command with a guard time, so that
-a hanging run fails the test instead of stalling CTest. `vtk_array` reads a point array of a .vtu/.vtp output with VTK's
-own reader (python3-vtk9).
+DSPILE_LMP, DSPILE_SHELLFE, DSPILE_SOURCE_DIR, DSPILE_DATA_DIR, DSPILE_MPIEXEC.
+- `check(name, ok, detail)` prints one ok/FAIL line per assertion and records the failures; `exit_code()` prints
+  the count and is the script's exit status (1 if any check failed). A script's own arguments are read with
+  argparse (`arguments`).
+- `run` runs a command with a guard time, so that a hanging run fails the test instead of stalling CTest;
+  `run_lmp` runs an input of inputs/ through lmp.
+- `read_csv` reads a CSV output (csv.DictReader; '#' comment lines skipped) as rows of floats.
+- `vtk_array` / `read_vtk` read .vtu/.vtp outputs with VTK's own reader (python3-vtk9).
 
     sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
     from dspile_checks import LMP, MPIEXEC, check, exit_code, run
 """
+import argparse
+import csv
 import os
 import shlex
 import subprocess
+import sys
 import time
 
+SRC = os.environ.get('DSPILE_SOURCE_DIR', os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                                                         '..', '..')))
 LMP = os.environ.get('DSPILE_LMP')
 SHELLFE = os.environ.get('DSPILE_SHELLFE')
-SRC = os.environ.get('DSPILE_SOURCE_DIR')
+DATA = os.environ.get('DSPILE_DATA_DIR', os.path.join(SRC, 'data'))
+INPUTS = os.path.join(SRC, 'inputs')
 MPIEXEC = shlex.split(os.environ.get('DSPILE_MPIEXEC', 'mpirun --oversubscribe'))
 
-failures = []
+failures = []   # names of the checks that failed
+passed = []     # names of the checks that passed
 
 
-def check(name, cond, detail=''):
-    print(('ok   ' if cond else 'FAIL ') + name + ('' if cond else ': ' + detail))
-    if not cond:
-        failures.append(name)
+def check(name, ok, detail='', show=False):
+    """One assertion: prints 'ok   name' or 'FAIL name: detail' (the detail also on success with show=True)."""
+    ok = bool(ok)
+    print(('ok   ' if ok else 'FAIL ') + name + (': ' + str(detail) if detail != '' and (show or not ok) else ''))
+    (passed if ok else failures).append(name)
+    return ok
 
 
 def exit_code():
-    return 1 if failures else 0
+    """Prints 'N passed, M failed'; the script's exit status: 1 if a check failed or none ran, else 0."""
+    print(f'{len(passed)} passed, {len(failures)} failed')
+    return 1 if failures or not passed else 0
+
+
+def arguments(doc, *specs):
+    """The script's command line by argparse: specs are (name, dict of add_argument keywords) pairs; `doc` (the
+    script's docstring) is the help text."""
+    ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    for name, kw in specs:
+        ap.add_argument(*([name] if isinstance(name, str) else name), **kw)
+    return ap.parse_args()
+
+
+def need(value, what):
+    """Stops with a clear message when a program the test needs is not given (run outside CTest)."""
+    if not value:
+        sys.exit(f'{what} is not set (run this test through ctest)')
+    return value
 
 
 def run(cmd, cwd, guard, env=None):
@@ -71,3 +102,33 @@ def vtk_array(path, name):
     if data is None:
         raise KeyError(f'{path}: no array {name!r}')
     return tuple(float(v) for v in vtk_to_numpy(data).ravel())
+
+
+def run_lmp(script, out, ranks=1, **variables):
+    """Runs inputs/<script> into folder `out` with -var NAME VALUE for each keyword; raises on failure."""
+    os.makedirs(out, exist_ok=True)
+    cmd = MPIEXEC + ['-np', str(ranks), need(LMP, 'DSPILE_LMP'), '-in', os.path.join(INPUTS, script),
+                     '-var', 'inputs', INPUTS, '-var', 'out', out, '-log', os.path.join(out, 'log.liggghts')]
+    for k, v in variables.items():
+        cmd += ['-var', k, str(v)]
+    r = subprocess.run(cmd, capture_output=True, text=True, errors='replace')
+    if r.returncode != 0:
+        print(r.stdout[-3000:], r.stderr[-3000:])
+        raise RuntimeError(f'{script} failed (exit {r.returncode}): {" ".join(cmd)}')
+    return r.stdout
+
+
+def read_csv(path, fieldnames=None):
+    """Rows of a CSV output as dicts of floats (csv.DictReader; lines starting with '#' and empty lines skipped;
+    `fieldnames` for a file without a header line)."""
+    with open(path, newline='') as f:
+        rows = list(csv.DictReader((l for l in f if l.strip() and not l.startswith('#')), fieldnames=fieldnames))
+    return [{k: float(v) for k, v in r.items()} for r in rows]
+
+
+def csv_columns(path):
+    """The header of a CSV output and its rows as lists of floats, in file order."""
+    rows = read_csv(path)
+    with open(path, newline='') as f:
+        header = next(csv.reader(l for l in f if l.strip() and not l.startswith('#')))
+    return header, [[r[k] for k in header] for r in rows]

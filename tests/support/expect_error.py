@@ -13,10 +13,14 @@ Table format (one case per block, blocks separated by a line '---'):
 
 usage: expect_error.py TABLE -- COMMAND ... {input}     ({input} is replaced by the case's input file)
 """
+import argparse
 import os
 import subprocess
 import sys
 import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from dspile_checks import arguments, check, exit_code  # noqa: E402
 
 
 def parse_table(path):
@@ -46,12 +50,13 @@ def parse_table(path):
 
 
 def main():
-    if '--' not in sys.argv:
+    a = arguments(__doc__, ('table', {'help': 'the table of bad-input cases'}),
+                  ('command', {'nargs': argparse.REMAINDER, 'help': '-- COMMAND ... with {input} for the case file'}))
+    cmd = a.command[1:] if a.command[:1] == ['--'] else a.command
+    if not cmd:
         sys.exit(__doc__)
-    table = sys.argv[1]
-    cmd = sys.argv[sys.argv.index('--') + 1:]
+    table = a.table
     timeout = float(os.environ.get('DSPILE_ERROR_TIMEOUT', '60'))
-    passed = failed = 0
     for name, expect, body in parse_table(table):
         with tempfile.TemporaryDirectory() as d:
             inp = os.path.join(d, 'in.case')
@@ -66,20 +71,14 @@ def main():
                 text = r.stdout + r.stderr
                 rc = r.returncode
             except subprocess.TimeoutExpired:
-                print(f'FAIL {name}: no error within {timeout:.0f} s (hang)')
-                failed += 1
+                check(name, False, f'no error within {timeout:.0f} s (hang)')
                 continue
             err_lines = [l for l in text.splitlines() if 'ERROR' in l]
             ok = rc != 0 and err_lines and all(any(w in l.lower() for l in err_lines) for w in expect)
             ok = ok and open(keep).read() == 'data written before the run\n'
-            if ok:
-                passed += 1
-                print(f'ok   {name}: {err_lines[0].strip()}')
-            else:
-                failed += 1
-                print(f'FAIL {name}: exit {rc}, wanted ERROR with {expect}; got:\n' + '\n'.join(text.splitlines()[-8:]))
-    print(f'{passed} passed, {failed} failed')
-    return 1 if failed or not passed else 0
+            check(name, ok, err_lines[0].strip() if ok else
+                  f'exit {rc}, wanted ERROR with {expect}; got:\n' + '\n'.join(text.splitlines()[-8:]), show=True)
+    return exit_code()
 
 
 if __name__ == '__main__':

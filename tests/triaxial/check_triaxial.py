@@ -15,8 +15,8 @@ import os
 import statistics
 import sys
 
-sys.path.insert(0, os.path.dirname(__file__))
-from triaxial_runs import need_lmp, read_rows, report, run_lmp  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
+from dspile_checks import LMP, arguments, check, exit_code, need, read_csv, run_lmp  # noqa: E402
 
 N = 400
 EPS_END = 0.10
@@ -40,44 +40,44 @@ def t_quantile_995(df):
 
 
 def main():
-    need_lmp()
+    arguments(__doc__)
+    need(LMP, 'DSPILE_LMP')
     feats = {}
     for seed in SEEDS:
         out = f'tx_np1_{seed}'
         run_lmp('in.triaxial', out, ranks=1, N=N, seed=seed, eps_end=EPS_END, n_vtk=2, fric_prep=FRIC_PREP)
-        feats[(1, seed)] = features(read_rows(os.path.join(out, 'triaxial.csv')))
+        feats[(1, seed)] = features(read_csv(os.path.join(out, 'triaxial.csv')))
     # the first seed's packing, sheared again from its data file on 1 and on 2 ranks
     packing = os.path.abspath(os.path.join(f'tx_np1_{SEEDS[0]}', 'packing.data'))
     for ranks in (1, 2):
         out = f'tx_read_np{ranks}'
         run_lmp('in.triaxial', out, ranks=ranks, N=N, prepare='read', packing=packing, eps_end=EPS_END, n_vtk=2)
-        feats[(ranks, 'read')] = features(read_rows(os.path.join(out, 'triaxial.csv')))
+        feats[(ranks, 'read')] = features(read_csv(os.path.join(out, 'triaxial.csv')))
     # a packing prepared on 2 ranks, with in.triaxial's preparation friction
     run_lmp('in.density', 'density_np2', ranks=2, N=N, seed=SEEDS[0], fric_prep=FRIC_PREP)
     n0_np2 = read_rows_density(os.path.join('density_np2', 'density.csv'))
-    checks = []
     for key, f in feats.items():
         tag = f'np{key[0]} {"packing read" if key[1] == "read" else "seed " + str(key[1])}'
         print(tag, {k: round(v, 4) for k, v in f.items()})
-        checks.append((f'{tag}: stress ratio above 2', f['peak_sr'] > 2.0, f"peak {f['peak_sr']:.3f}"))
-        checks.append((f'{tag}: contracts first', f['max_contraction_pct'] > 0.0 and f['eps_at_max_contraction'] > 0.1,
-                       f"max contraction {f['max_contraction_pct']:.3f} % at eps_a {f['eps_at_max_contraction']:.2f} %"))
-        checks.append((f'{tag}: then dilates', f['end_ev_pct'] < f['max_contraction_pct'] - 0.2,
-                       f"eps_v {f['end_ev_pct']:.3f} % at the end vs {f['max_contraction_pct']:.3f} % at most"))
-        checks.append((f'{tag}: lateral stress held at 50 kPa within 2 %', f['sigma3_dev'] < 0.02,
-                       f"max deviation {100 * f['sigma3_dev']:.2f} %"))
+        check(f'{tag}: stress ratio above 2', f['peak_sr'] > 2.0, f"peak {f['peak_sr']:.3f}", show=True)
+        check(f'{tag}: contracts first', f['max_contraction_pct'] > 0.0 and f['eps_at_max_contraction'] > 0.1,
+              f"max contraction {f['max_contraction_pct']:.3f} % at eps_a {f['eps_at_max_contraction']:.2f} %", show=True)
+        check(f'{tag}: then dilates', f['end_ev_pct'] < f['max_contraction_pct'] - 0.2,
+              f"eps_v {f['end_ev_pct']:.3f} % at the end vs {f['max_contraction_pct']:.3f} % at most", show=True)
+        check(f'{tag}: lateral stress held at 50 kPa within 2 %', f['sigma3_dev'] < 0.02,
+              f"max deviation {100 * f['sigma3_dev']:.2f} %", show=True)
     for name in ('peak_sr', 'end_sr'):
         vals = [feats[(1, s)][name] for s in SEEDS]
         sd = statistics.stdev(vals)
         a, b = feats[(1, 'read')][name], feats[(2, 'read')][name]
-        checks.append((f'same packing on 1 and 2 ranks: {name} within 2 packing-to-packing sd', abs(a - b) <= 2.0 * sd,
-                       f'1 rank {a:.4f}, 2 ranks {b:.4f}, packing sd {sd:.4f} from {[round(v, 4) for v in vals]}'))
+        check(f'same packing on 1 and 2 ranks: {name} within 2 packing-to-packing sd', abs(a - b) <= 2.0 * sd,
+              f'1 rank {a:.4f}, 2 ranks {b:.4f}, packing sd {sd:.4f} from {[round(v, 4) for v in vals]}', show=True)
     vals = [feats[(1, s)]['n0'] for s in SEEDS]
     mean, sd = statistics.mean(vals), statistics.stdev(vals)
     half = t_quantile_995(len(vals) - 1) * sd * (1.0 + 1.0 / len(vals)) ** 0.5
-    checks.append(('2-rank preparation: porosity inside the 99 % prediction interval of 1-rank packings',
-                   abs(n0_np2 - mean) <= half, f'2 ranks {n0_np2:.4f}, 1 rank {mean:.4f} +- {half:.4f}'))
-    return report(checks)
+    check('2-rank preparation: porosity inside the 99 % prediction interval of 1-rank packings',
+          abs(n0_np2 - mean) <= half, f'2 ranks {n0_np2:.4f}, 1 rank {mean:.4f} +- {half:.4f}', show=True)
+    return exit_code()
 
 
 def read_rows_density(path):
