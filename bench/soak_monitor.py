@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""Helper of bench/soak.sh (standard library only).
+"""Helper of bench/soak.sh (standard library and psutil, Debian python3-psutil).
 
   soak_monitor.py sample ROOT_PID SCREEN_FILE OUT_CSV [period s (1.0)]
-      Every period, until ROOT_PID ends: the resident set size (VmRSS of /proc/PID/status) of every `lmp` and
+      Every period, until ROOT_PID ends: the resident set size (psutil's rss, as VmRSS in kB) of every `lmp` and
       `shellfe` process below ROOT_PID (the mpirun of the soak run; the spawned shellfe is a child of mpirun too,
       and processes of other runs on the machine are not looked at), with the last DEM step printed on the
       run's screen file (thermo lines). Rows: time_s, step, pid, name, rss_kB.
@@ -15,49 +15,27 @@
       "definitely lost" and "indirectly lost" bytes of one valgrind log, in total and in the loss records with
       a frame in our executables (build/lmp, build/shellfe/shellfe: dspile's code is linked into them).
 """
+import argparse
+import csv
 import os
 import re
-import sys
 import time
+
+import psutil
 
 NAMES = ('lmp', 'shellfe')
 
 
-def children_map():
-    kids = {}
-    for d in os.listdir('/proc'):
-        if not d.isdigit():
-            continue
-        try:
-            stat = open(f'/proc/{d}/stat').read()
-        except OSError:
-            continue
-        rest = stat[stat.rindex(')') + 2:].split()
-        kids.setdefault(int(rest[1]), []).append(int(d))
-    return kids
-
-
-def descendants(root):
-    kids, out, todo = children_map(), [], [root]
-    while todo:
-        p = todo.pop()
-        for c in kids.get(p, []):
-            out.append(c)
-            todo.append(c)
-    return out
-
-
-def rss_of(pid):
-    """(name, VmRSS kB) or None; the name is the executable's (valgrind runs show up as memcheck, not sampled)."""
+def rss_of(proc):
+    """(name, resident set size kB) of a psutil.Process, or None; the name is the executable's (valgrind runs show
+    up as memcheck, not sampled), None also for a process that ended meanwhile."""
     try:
-        txt = open(f'/proc/{pid}/status').read()
-    except OSError:
+        name = proc.name()
+        if name not in NAMES:
+            return None
+        return name, proc.memory_info().rss // 1024
+    except (psutil.NoSuchProcess, psutil.AccessDenied):
         return None
-    name = re.search(r'^Name:\s*(\S+)', txt, re.M).group(1)
-    m = re.search(r'^VmRSS:\s*(\d+)\s*kB', txt, re.M)
-    if name not in NAMES or not m:
-        return None
-    return name, int(m.group(1))
 
 
 def thermo_rows(path):
@@ -97,18 +75,23 @@ def sample(root, screen, out, period=1.0):
     t0 = time.time()
     with open(out, 'w') as fh:
         fh.write('time_s,step,pid,name,rss_kB\n')
-        while os.path.exists(f'/proc/{root}'):
+        try:
+            top = psutil.Process(root)
+        except psutil.NoSuchProcess:
+            return
+        while True:
             try:  # a zombie mpirun (exited, not yet reaped) ends the sampling too
-                if open(f'/proc/{root}/stat').read().rsplit(')', 1)[1].split()[0] == 'Z':
+                if top.status() == psutil.STATUS_ZOMBIE:
                     break
-            except OSError:
+                below = top.children(recursive=True)
+            except psutil.NoSuchProcess:
                 break
             t = time.time() - t0
             step = last_step(screen)
-            for pid in descendants(root):
-                r = rss_of(pid)
+            for proc in below:
+                r = rss_of(proc)
                 if r:
-                    fh.write(f'{t:.2f},{step},{pid},{r[0]},{r[1]}\n')
+                    fh.write(f'{t:.2f},{step},{proc.pid},{r[0]},{r[1]}\n')
             fh.flush()
             time.sleep(period)
 
@@ -122,12 +105,13 @@ def fit(xs, ys):
     return b, (sum(r * r for r in res) / max(1, n - 2)) ** 0.5
 
 
-def memory(csv, every, exchanges):
+def memory(samples, every, exchanges):
     every, exchanges = int(every), int(exchanges)
     procs = {}
-    for line in open(csv).read().splitlines()[1:]:
-        t, step, pid, name, rss = line.split(',')
-        procs.setdefault((name, int(pid)), []).append((float(t), int(step) // every, int(rss)))
+    with open(samples, newline='') as fh:
+        for r in csv.DictReader(fh):
+            procs.setdefault((r['name'], int(r['pid'])), []).append(
+                (float(r['time_s']), int(r['step']) // every, int(r['rss_kB'])))
     rows = []
     for (name, pid), s in sorted(procs.items(), key=lambda kv: (NAMES.index(kv[0][0]), kv[0][1])):
         s = [x for x in s if x[1] >= 0]
@@ -215,15 +199,32 @@ def valgrind(log):
             f"{errs.group(1).replace(',', '') if errs else '?'} {nblocks} {'; '.join(funcs) or '-'}")
 
 
-if __name__ == '__main__':
-    cmd, args = sys.argv[1], sys.argv[2:]
-    if cmd == 'sample':
-        sample(int(args[0]), args[1], args[2], float(args[3]) if len(args) > 3 else 1.0)
-    elif cmd == 'memory':
-        print(memory(*args))
-    elif cmd == 'balance':
-        print(balance(*args))
-    elif cmd == 'valgrind':
-        print(valgrind(*args))
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest='cmd', required=True)
+    p = sub.add_parser('sample')
+    p.add_argument('root_pid', type=int)
+    p.add_argument('screen_file')
+    p.add_argument('out_csv')
+    p.add_argument('period', type=float, nargs='?', default=1.0)
+    p = sub.add_parser('memory')
+    p.add_argument('out_csv')
+    p.add_argument('every')
+    p.add_argument('exchanges')
+    p = sub.add_parser('balance')
+    p.add_argument('screen_file')
+    p.add_argument('every')
+    sub.add_parser('valgrind').add_argument('log')
+    a = ap.parse_args()
+    if a.cmd == 'sample':
+        sample(a.root_pid, a.screen_file, a.out_csv, a.period)
+    elif a.cmd == 'memory':
+        print(memory(a.out_csv, a.every, a.exchanges))
+    elif a.cmd == 'balance':
+        print(balance(a.screen_file, a.every))
     else:
-        sys.exit(__doc__)
+        print(valgrind(a.log))
+
+
+if __name__ == '__main__':
+    main()

@@ -21,7 +21,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
-from dspile_checks import LMP, SHELLFE, SRC, MPIEXEC, arguments, check, exit_code, failures, run as run_guarded, vtk_array  # noqa: E402
+from dspile_checks import LMP, SHELLFE, SRC, MPIEXEC, arguments, check, csv_columns, read_csv, exit_code, failures, run as run_guarded, vtk_array  # noqa: E402
 
 # What these runs check (coupling, rank count, effects) does not depend on the mesh or the way the specimen is
 # made, so they keep the set-up they were built with: 6 x 20 = 120 elements per sheet pile instead of in.hload's
@@ -71,10 +71,9 @@ def main():
           all(abs(float(k) - 1.0 / S_HEAD) <= 1e-12 for k in k_rot) and
           not re.search(r'^fix plate_\w+\.u1 ry ', plates_in, flags=re.M), str(k_rot))
 
-    rows = [l.strip().split(',') for l in open(os.path.join(out, 'load_displacement.csv')) if l.strip()]
-    c = {n: i for i, n in enumerate(rows[0])}
-    d_act = float(rows[-1][c['head_disp_mm']]) * 1e-3     # actuator travel [m]
-    F = float(rows[-1][c['load_N']])
+    last = read_csv(os.path.join(out, 'load_displacement.csv'))[-1]
+    d_act = last['head_disp_mm'] * 1e-3     # actuator travel [m]
+    F = last['load_N']
     P = vtk_array(last_vtu(out), 'Points')
     U = vtk_array(last_vtu(out), 'displacement')
     n = len(P) // 3
@@ -105,8 +104,8 @@ def main():
     rc2, text2, _ = run_guarded([py, os.path.join(SRC, 'scripts', 'plates_alone.py'), out, SHELLFE, '5'], out, GUARD)
     check('plates_alone.py runs on a run with a frame spring', rc2 == 0, text2[-1500:])
     if rc2 == 0:
-        pa = [l.strip().split(',') for l in open(os.path.join(out, 'plates_alone.csv')) if l.strip()][1:]
-        travel, force = float(pa[-1][0]) * 1e-3, float(pa[-1][1])
+        _, pa = csv_columns(os.path.join(out, 'plates_alone.csv'))
+        travel, force = pa[-1][0] * 1e-3, pa[-1][1]   # the first two columns: head travel [mm], load [N]
         check("plates alone: last point at head + F / K (6 digits written)",
               abs(travel - (d_act + C_FRAME * 1e-3 * force)) <= 1e-5 * travel,
               f'{travel} vs {d_act + C_FRAME * 1e-3 * force}')

@@ -16,8 +16,10 @@ import os
 import sys
 import tempfile
 
+from scipy.stats import t as student_t
+
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
-from dspile_checks import LMP, SHELLFE, SRC, MPIEXEC, arguments, check, exit_code, failures, run as run_guarded  # noqa: E402
+from dspile_checks import LMP, SHELLFE, SRC, MPIEXEC, arguments, check, read_csv, exit_code, failures, run as run_guarded  # noqa: E402
 
 # What these runs check (coupling, rank count, effects) does not depend on the mesh or the way the specimen is
 # made, so they keep the set-up they were built with: 6 x 20 = 120 elements per sheet pile instead of in.hload's
@@ -31,7 +33,6 @@ ARGS = arguments(__doc__, ('n', {'nargs': '?', 'default': '800', 'help': 'partic
                  ('d_end', {'nargs': '?', 'default': '0.002', 'help': 'head displacement [m]'}))
 N, D_END = ARGS.n, ARGS.d_end
 SEEDS = {'A': 32452843, 'B': 49979687, 'C': 67867967, 'D': 15485863, 'E': 86028121}   # primes > 10000 (LIGGGHTS)
-T_995 = {4: 4.604}   # Student t, 0.995 quantile, by degrees of freedom
 GUARD = 600.0
 
 
@@ -48,9 +49,7 @@ def run(tag, seed, ranks, top):
           if os.path.exists(os.path.join(out, 'log.lammps')) else text[-2000:])
     if rc != 0:
         return None
-    lines = [l.strip().split(',') for l in open(os.path.join(out, 'load_displacement.csv')) if l.strip()]
-    c = {n: i for i, n in enumerate(lines[0])}
-    return [(float(r[c['head_disp_mm']]), float(r[c['load_N']])) for r in lines[1:]]
+    return [(r['head_disp_mm'], r['load_N']) for r in read_csv(os.path.join(out, 'load_displacement.csv'))]
 
 
 def main():
@@ -71,7 +70,7 @@ def main():
         scatter.append(math.sqrt(sum((x - m) ** 2 for x in vals) / (n_s - 1)))
         diff.append(abs(runs['A1'][i][1] - m))
     s, d = sum(scatter) / len(scatter), sum(diff) / len(diff)
-    limit = T_995[n_s - 1] * s * math.sqrt(1 + 1 / n_s)
+    limit = student_t.ppf(0.995, n_s - 1) * s * math.sqrt(1 + 1 / n_s)
     end = runs['A2'][n - 1][0]
     print(f'     load at {end:.2f} mm: ' + ', '.join(f'{k} {v[n - 1][1]:.2f} N' for k, v in runs.items()))
     print(f'     mean over the last half: seed scatter s = {s:.3f} N, |1 rank - mean of the seeds| = {d:.3f} N, '

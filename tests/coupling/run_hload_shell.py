@@ -28,7 +28,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
-from dspile_checks import LMP, SHELLFE, SRC, MPIEXEC, arguments, check, exit_code, failures, run as run_guarded, vtk_array  # noqa: E402
+from dspile_checks import LMP, SHELLFE, SRC, MPIEXEC, arguments, check, csv_columns, exit_code, failures, run as run_guarded, vtk_array  # noqa: E402
 
 # What these runs check (coupling, rank count, effects) does not depend on the mesh or the way the specimen is
 # made, so they keep the set-up they were built with: 6 x 20 = 120 elements per sheet pile instead of in.hload's
@@ -47,11 +47,6 @@ H_SAND = 0.16                                                 # m, in.hload H: t
 ROWS = 30                                                     # output rows and plate snapshots
 TOL_BALANCE = 0.01                                            # of the sand's force on one plate (measured 0.4 %)
 GUARD = 600.0  # [s] a run that does not end by then hangs
-
-
-def csv_rows(path):
-    lines = [l.strip().split(',') for l in open(path) if l.strip()]
-    return lines[0], [[float(x) for x in r] for r in lines[1:]]
 
 
 def vtp_points(path):
@@ -92,9 +87,9 @@ def main():
         x_mid[name] = float(x)
     print(f'     pressure-loaded plate area: {area}')
 
-    hdr, load = csv_rows(os.path.join(out, 'load_displacement.csv'))
+    hdr, load = csv_columns(os.path.join(out, 'load_displacement.csv'))
     c = {n: i for i, n in enumerate(hdr)}
-    rhdr, reac = csv_rows(os.path.join(out, 'plates_reactions.csv'))
+    rhdr, reac = csv_columns(os.path.join(out, 'plates_reactions.csv'))
     rc_ = {n: i for i, n in enumerate(rhdr)}
     by_disp = {round(r[c['head_disp_mm']], 6): r for r in load}
     worst, n_common, sand_scale, first_residual = 0.0, 0, 0.0, None

@@ -31,7 +31,7 @@ import tempfile
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
-from dspile_checks import LMP, SRC, MPIEXEC, arguments, check, exit_code, failures, run as run_guarded  # noqa: E402
+from dspile_checks import LMP, SRC, MPIEXEC, arguments, check, read_csv, exit_code, failures, run as run_guarded  # noqa: E402
 
 TOL_SECTION = 0.02   # of the top force: the out-of-balance force left after the hold (measured: 0.1 % at 10000 particles,
                      # up to 1.1 % at 2000 x36; a missing contact or wall would leave far more)
@@ -54,10 +54,7 @@ def last_block(path):
 
 def csv_row_at(path, step):
     """The row of a step (the last dump of the hold: the specimen the loading starts from)."""
-    lines = [l.strip() for l in open(path) if l.strip()]
-    keys = lines[0].split(',')
-    rows = [dict(zip(keys, (float(v) for v in l.split(',')))) for l in lines[1:]]
-    at = [r for r in rows if int(r['step']) == step]
+    at = [r for r in read_csv(path) if int(r['step']) == step]
     return at[0] if at else None
 
 

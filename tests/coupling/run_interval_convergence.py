@@ -21,7 +21,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
-from dspile_checks import LMP, SHELLFE, SRC, MPIEXEC, arguments, check, exit_code, failures, run as run_guarded  # noqa: E402
+from dspile_checks import LMP, SHELLFE, SRC, MPIEXEC, arguments, check, read_csv, exit_code, failures, run as run_guarded  # noqa: E402
 
 INPUT = os.path.join(SRC, 'tests', 'coupling', 'in.interval_convergence')
 EVERY = [200, 100, 50, 25, 5]   # DEM steps per exchange; the last one is the reference
@@ -39,10 +39,7 @@ def run(every, top):
     check(f'every {every}: run ends cleanly', rc == 0, text[-2000:])
     if rc != 0:
         return None
-    lines = [l.strip().split(',') for l in open(os.path.join(out, 'load.csv')) if l.strip()]
-    hdr = lines[0]
-    c = {n: i for i, n in enumerate(hdr)}
-    return {int(float(r[c['step']])): (float(r[c['head_disp_mm']]), float(r[c['load_N']])) for r in lines[1:]}
+    return {int(r['step']): (r['head_disp_mm'], r['load_N']) for r in read_csv(os.path.join(out, 'load.csv'))}
 
 
 def main():

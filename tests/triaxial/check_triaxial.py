@@ -15,12 +15,15 @@ import os
 import statistics
 import sys
 
+from scipy.stats import t as student_t
+
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
 from dspile_checks import LMP, arguments, check, exit_code, need, read_csv, run_lmp  # noqa: E402
 
 N = 400
 EPS_END = 0.10
 SEEDS = [32452843, 15485863, 49979687]
+DENSITY_COLUMNS = ['fric_prep', 'rfric', 'porosity', 'coordination', 'p_kPa', 'N', 'seed']
 FRIC_PREP = 0.1   # in.triaxial's default (porosity 0.387, Dr 90 %)
 
 
@@ -32,11 +35,6 @@ def features(rows):
             'eps_at_max_contraction': rows[i_c]['eps_a_pct'], 'end_ev_pct': ev[-1],
             'n0': rows[0]['porosity'],
             'sigma3_dev': max(abs(r['sigma3_kPa'] / 50.0 - 1.0) for r in rows[len(rows) // 10:])}
-
-
-def t_quantile_995(df):
-    """Two-sided 99 % Student-t quantile (t_0.995) for small degrees of freedom (standard tables)."""
-    return {1: 63.657, 2: 9.925, 3: 5.841, 4: 4.604, 5: 4.032}[df]
 
 
 def main():
@@ -74,7 +72,7 @@ def main():
               f'1 rank {a:.4f}, 2 ranks {b:.4f}, packing sd {sd:.4f} from {[round(v, 4) for v in vals]}', show=True)
     vals = [feats[(1, s)]['n0'] for s in SEEDS]
     mean, sd = statistics.mean(vals), statistics.stdev(vals)
-    half = t_quantile_995(len(vals) - 1) * sd * (1.0 + 1.0 / len(vals)) ** 0.5
+    half = student_t.ppf(0.995, len(vals) - 1) * sd   # two-sided 99 % * (1.0 + 1.0 / len(vals)) ** 0.5
     check('2-rank preparation: porosity inside the 99 % prediction interval of 1-rank packings',
           abs(n0_np2 - mean) <= half, f'2 ranks {n0_np2:.4f}, 1 rank {mean:.4f} +- {half:.4f}', show=True)
     return exit_code()
@@ -82,8 +80,7 @@ def main():
 
 def read_rows_density(path):
     """in.density appends rows without a header: fric_prep,rfric,porosity,coordination,p_kPa,N,seed."""
-    last = [l for l in open(path) if l.strip()][-1].split(',')
-    return float(last[2])
+    return read_csv(path, fieldnames=DENSITY_COLUMNS)[-1]['porosity']
 
 
 if __name__ == '__main__':
