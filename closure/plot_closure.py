@@ -5,11 +5,11 @@ the packings), and below the residuals (data - model) divided by the noise sigma
 usage: plot_closure.py OUT_DIR   (reads closure_curves.csv, closure_residuals.csv, closure_report.json there;
                                   writes closure.png)
 """
+import argparse
 import csv
 import json
 import math
 import os
-import sys
 import textwrap
 
 import matplotlib
@@ -67,6 +67,6 @@ def main(out):
 
 
 if __name__ == '__main__':
-    if len(sys.argv) != 2:
-        sys.exit(__doc__)
-    main(sys.argv[1])
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument('out_dir')
+    main(ap.parse_args().out_dir)

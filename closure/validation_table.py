@@ -3,10 +3,10 @@
 
 usage: validation_table.py OUT_DIR   (Markdown on stdout)
 """
+import argparse
 import glob
 import json
 import os
-import sys
 
 
 def main(out):
@@ -37,6 +37,6 @@ def main(out):
 
 
 if __name__ == '__main__':
-    if len(sys.argv) != 2:
-        sys.exit(__doc__)
-    main(sys.argv[1])
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument('out_dir')
+    main(ap.parse_args().out_dir)

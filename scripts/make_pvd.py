@@ -5,16 +5,20 @@
 usage: make_pvd.py OUT.pvd PREFIX EXT TIMESTEP
   e.g. make_pvd.py out/particles.pvd out/particles_ vtp 2e-6   (time = step * TIMESTEP)
 """
+import argparse
 import glob
 import os
 import re
-import sys
 
 
 def main():
-    if len(sys.argv) != 5:
-        sys.exit(__doc__)
-    pvd, prefix, ext, dt = sys.argv[1], sys.argv[2], sys.argv[3], float(sys.argv[4])
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument('pvd', help='the .pvd file to write')
+    ap.add_argument('prefix', help='the files PREFIX<step>.EXT')
+    ap.add_argument('ext')
+    ap.add_argument('timestep', type=float, help='time = step * TIMESTEP')
+    a = ap.parse_args()
+    pvd, prefix, ext, dt = a.pvd, a.prefix, a.ext, a.timestep
     pat = re.compile(re.escape(os.path.basename(prefix)) + r'(\d+)\.' + re.escape(ext) + '$')
     files = []
     for f in glob.glob(prefix + '*.' + ext):

@@ -13,6 +13,7 @@ actuator behind the spring stands at u + F / K (statics of the series spring; th
 usage: plates_alone.py OUT SHELLFE [steps (30)]
   the final head displacement is the last one of OUT/load_displacement.csv
 """
+import argparse
 import csv
 import os
 import re
@@ -21,10 +22,12 @@ import sys
 
 
 def main():
-    if len(sys.argv) < 3:
-        sys.exit(__doc__)
-    out, shellfe = sys.argv[1], sys.argv[2]
-    steps = int(sys.argv[3]) if len(sys.argv) > 3 else 30
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument('out', help='the output folder of a coupled in.hload run')
+    ap.add_argument('shellfe', help='the shellfe executable')
+    ap.add_argument('steps', type=int, nargs='?', default=30)
+    a = ap.parse_args()
+    out, shellfe, steps = a.out, a.shellfe, a.steps
     coupled = list(csv.DictReader(open(os.path.join(out, 'load_displacement.csv'))))
     d_end = 1e-3 * float(coupled[-1]['head_disp_mm'])
     src = open(os.path.join(out, 'plates.in')).read().splitlines()

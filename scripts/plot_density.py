@@ -5,8 +5,8 @@ coefficient used during preparation, one curve per rolling friction coefficient.
 usage: plot_density.py DENSITY.csv OUT.png
   DENSITY.csv: rows written by inputs/in.density (columns fric_prep, rfric, porosity, coordination, p_kPa)
 """
+import argparse
 import csv
-import sys
 from collections import defaultdict
 
 import matplotlib
@@ -19,9 +19,11 @@ TOYOURA_N = {'Dr 90 %': 0.388, 'Dr 80 %': 0.402}
 
 
 def main():
-    if len(sys.argv) != 3:
-        sys.exit(__doc__)
-    rows = [l for l in open(sys.argv[1]) if not l.startswith('#') and l.strip()]
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument('density_csv')
+    ap.add_argument('out_png')
+    a = ap.parse_args()
+    rows = [l for l in open(a.density_csv) if not l.startswith('#') and l.strip()]
     curves = defaultdict(list)
     for r in csv.DictReader(rows):
         curves[float(r['rfric'])].append((float(r['fric_prep']), float(r['porosity'])))
@@ -38,8 +40,8 @@ def main():
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(sys.argv[2], dpi=130)
-    print(f'wrote {sys.argv[2]}')
+    fig.savefig(a.out_png, dpi=130)
+    print(f'wrote {a.out_png}')
 
 
 if __name__ == '__main__':

@@ -8,6 +8,7 @@ usage: plot_hload.py OUT_DIR
   OUT_DIR/hload_displacement.png (Figure 8), OUT_DIR/hload_centre_stress.png (Figure 9) and prints the
   load at 6 mm and at the end.
 """
+import argparse
 import csv
 import glob
 import os
@@ -112,9 +113,9 @@ def figure_displacement(out):
 
 
 def main():
-    if len(sys.argv) != 2:
-        sys.exit(__doc__)
-    out = sys.argv[1]
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument('out_dir')
+    out = ap.parse_args().out_dir
     rows = read_csv(os.path.join(out, 'load_displacement.csv'))
     figure_load(out, rows)
     centre = os.path.join(out, 'centre_stress.csv')

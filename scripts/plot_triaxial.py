@@ -6,10 +6,10 @@ usage: plot_triaxial.py OUT_DIR [MEASURED.csv]
   reads OUT_DIR/triaxial.csv (written by inputs/in.triaxial), writes OUT_DIR/triaxial.png and
   OUT_DIR/triaxial_summary.txt
 """
+import argparse
 import csv
 import math
 import os
-import sys
 
 import matplotlib
 matplotlib.use('Agg')
@@ -41,17 +41,19 @@ def summary(eps, sr):
 
 
 def main():
-    if len(sys.argv) < 2:
-        sys.exit(__doc__)
-    out = sys.argv[1]
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument('out_dir')
+    ap.add_argument('measured', nargs='?', help='the measured curve (data/toyoura_triaxial_49kPa_dense.csv)')
+    a = ap.parse_args()
+    out = a.out_dir
     sim = read_csv(os.path.join(out, 'triaxial.csv'))
     eps, sr, ev = col(sim, 'eps_a_pct'), col(sim, 'stress_ratio'), col(sim, 'eps_v_pct')
     s = summary(eps, sr)
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(6.5, 7.5), sharex=True)
     a1.plot(eps, sr, 'b-', label='dspile DEM (rrlinear)')
     a2.plot(eps, ev, 'b-', label='dspile DEM (rrlinear)')
-    if len(sys.argv) > 2 and os.path.exists(sys.argv[2]):
-        meas = read_csv(sys.argv[2])
+    if a.measured and os.path.exists(a.measured):
+        meas = read_csv(a.measured)
         me, msr, mev = col(meas, 'eps_a_pct'), col(meas, 'sr'), col(meas, 'eps_v_pct')
         pts = [(e, r) for e, r in zip(me, msr) if not math.isnan(r)]
         a1.errorbar([p[0] for p in pts], [p[1] for p in pts], yerr=0.05, xerr=0.1, fmt='ko', ms=3,
