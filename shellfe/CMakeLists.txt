@@ -7,6 +7,13 @@ add_library(shellfe_lib STATIC
   src/problem.cpp
   src/input.cpp
   src/solver.cpp
+  src/constraints.cpp
+  src/loads.cpp
+  src/assembly.cpp
+  src/linear_solver.cpp
+  src/nonlinear_driver.cpp
+  src/dynamic_driver.cpp
+  src/state_io.cpp
   src/output.cpp)
 set_target_properties(shellfe_lib PROPERTIES OUTPUT_NAME shellfe)
 target_include_directories(shellfe_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -108,9 +108,19 @@ class Solver {
   double kinetic_energy() const;
 
  private:
-  struct Dynamic;
+  struct Dynamic;  // generalized-alpha coefficients (src/solver_detail.h)
+  // A dof a support spring acts on and the node of its set it is reported under (for a rigid spring: the set's
+  // first node, the dof its root master).
+  struct SpringDof {
+    int node, dof;
+  };
   void setup_constraints();
+  int root_dof(int d) const;  // the master at the end of d's chain of ties (d itself if not a slave)
+  std::vector<SpringDof> spring_dofs(const SupportSpring &sp) const;
   void setup_loads();
+  // Full targets of the next solve or step: the problem's loads times the load factor plus the partner forces, and
+  // the prescribed values (scaled unless set by set_prescribed).
+  void load_targets(std::vector<double> &fe, std::vector<double> &pv) const;
   void setup_petsc();
   double dof_value(int d) const;
   double support_force(int d) const;  // support spring force k (u - anchor) on dof d (0 without a spring)
@@ -146,6 +156,7 @@ class Solver {
   std::vector<double> load_base_, partner_, fext_applied_;
   std::vector<double> spring_k_, spring_u0_;  // interface springs, 6 per node (rotations unused)
   std::vector<double> support_k_, support_a_;  // support springs (problem.springs) on their free dofs, anchors
+  std::vector<int> sprung_dofs_;  // the dofs with support_k_ != 0, ascending
   double lambda_ = 1;
   // dynamics
   std::vector<double> mass_, v_, a_, fint_prev_, fext_prev_;

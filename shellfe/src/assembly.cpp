@@ -1,0 +1,111 @@
+// shellfe::Solver, assembly: the internal force of the current state (elements, interface and support springs)
+// and the operator c_stiff K + c_mass M with the constraint rows, assembled in parallel into the PETSc matrix.
+#include "solver_detail.h"
+
+namespace shellfe {
+
+using detail::petsc_check;
+
+// Internal forces of the current state (replicated on all ranks) and, if asked, the operator
+// c_stiff * K_tangent + c_mass * M assembled in parallel with constraint rows.
+void Solver::internal(std::vector<double> &f, bool matrix, double c_stiff, double c_mass) {
+  const bool nl = problem_.analysis.nonlinear;
+  std::vector<double> floc(ndof_, 0.0);
+  const bool reuse = matrix && !nl && matrix_valid_ && matrix_ck_ == c_stiff && matrix_cm_ == c_mass;
+  const bool assemble = matrix && !reuse;
+  const PetscLogEvent ev = assemble ? detail::ev_tangent : detail::ev_force;
+  petsc_check(PetscLogEventBegin(ev, 0, 0, 0, 0), "PetscLogEventBegin");
+  if (assemble) petsc_check(MatZeroEntries(A_), "MatZeroEntries");
+  std::vector<PetscInt> rows(24), cols(24);
+  Eigen::Matrix<double, 24, 24, Eigen::RowMajor> Kr;
+  for (int e = elem_begin_; e < elem_end_; ++e) {
+    const auto &q = problem_.mesh.quads[e];
+    Vec24 fe;
+    Mat24 Ke;
+    if (nl) {
+      std::array<Vec3, 4> x = {u_[q[0]], u_[q[1]], u_[q[2]], u_[q[3]]};
+      std::array<Mat3, 4> R = {R_[q[0]], R_[q[1]], R_[q[2]], R_[q[3]]};
+      if (assemble)
+        Ke = elems_[e].tangent(x, R, &fe);
+      else
+        fe = elems_[e].internal_force(x, R);
+    } else {
+      Vec24 d;
+      for (int a = 0; a < 4; ++a) {
+        d.segment<3>(6 * a) = u_[q[a]];
+        d.segment<3>(6 * a + 3) = theta_[q[a]];
+      }
+      Ke = elems_[e].linear_stiffness();
+      fe = Ke * d;
+    }
+    for (int a = 0; a < 4; ++a)
+      for (int c = 0; c < 6; ++c) floc[6 * q[a] + c] += fe(6 * a + c);
+    if (assemble) {
+      for (int a = 0; a < 4; ++a)
+        for (int c = 0; c < 6; ++c) {
+          const int d = 6 * q[a] + c;
+          cols[6 * a + c] = d;
+          // slave rows go to the master's equation; rows of prescribed dofs (and of slaves of a prescribed
+          // master) are replaced by the constraint: -1 drops them
+          rows[6 * a + c] = kind_[d] == 0 ? d : (kind_[d] == 2 && kind_[master_[d]] == 0 ? master_[d] : -1);
+        }
+      Kr = c_stiff * Ke;
+      petsc_check(MatSetValues(A_, 24, rows.data(), 24, cols.data(), Kr.data(), ADD_VALUES), "MatSetValues");
+    }
+  }
+  f.assign(ndof_, 0.0);
+  MPI_Allreduce(floc.data(), f.data(), ndof_, MPI_DOUBLE, MPI_SUM, comm_);
+  if (!spring_k_.empty())  // interface springs, on the replicated vector (same on every rank)
+    for (int n = 0; n < N_; ++n)
+      for (int c = 0; c < 3; ++c) f[6 * n + c] += spring_k_[6 * n + c] * (u_[n](c) - spring_u0_[6 * n + c]);
+  for (int d : sprung_dofs_) f[d] += support_force(d);  // support springs (replicated, as the above)
+  if (assemble) {
+    auto finish = [&]() -> PetscErrorCode {
+      PetscFunctionBeginUser;
+      for (int d = 6 * node_begin_; d < 6 * node_end_; ++d) {
+        // constraint rows scaled like the stiffness (better conditioned for iterative solvers)
+        const PetscScalar one = row_scale_ * c_stiff, mone = -row_scale_ * c_stiff;
+        const PetscInt row = d;
+        if (kind_[d] == 1) {
+          PetscCall(MatSetValues(A_, 1, &row, 1, &row, &one, ADD_VALUES));
+        } else if (kind_[d] == 2) {
+          const PetscInt m = master_[d];
+          PetscCall(MatSetValues(A_, 1, &row, 1, &row, &one, ADD_VALUES));
+          PetscCall(MatSetValues(A_, 1, &row, 1, &m, &mone, ADD_VALUES));
+        }
+      }
+      // lumped mass: the slave's inertia goes with its equation into the master row
+      if (c_mass != 0)
+        for (int d = 6 * node_begin_; d < 6 * node_end_; ++d) {
+          if (kind_[d] == 1 || mass_[d] == 0 || (kind_[d] == 2 && kind_[master_[d]] == 1)) continue;
+          const PetscInt row = kind_[d] == 2 ? master_[d] : d, col = d;
+          const PetscScalar v = c_mass * mass_[d];
+          PetscCall(MatSetValues(A_, 1, &row, 1, &col, &v, ADD_VALUES));
+        }
+      if (!spring_k_.empty())
+        for (int d = 6 * node_begin_; d < 6 * node_end_; ++d) {
+          if (spring_k_[d] == 0 || kind_[d] == 1 || (kind_[d] == 2 && kind_[master_[d]] == 1)) continue;
+          const PetscInt row = kind_[d] == 2 ? master_[d] : d, col = d;
+          const PetscScalar v = c_stiff * spring_k_[d];
+          PetscCall(MatSetValues(A_, 1, &row, 1, &col, &v, ADD_VALUES));
+        }
+      for (int d : sprung_dofs_)
+        if (d >= 6 * node_begin_ && d < 6 * node_end_) {  // owned rows; free dofs only (setup_constraints)
+          const PetscInt row = d;
+          const PetscScalar v = c_stiff * support_k_[d];
+          PetscCall(MatSetValues(A_, 1, &row, 1, &row, &v, ADD_VALUES));
+        }
+      PetscCall(MatAssemblyBegin(A_, MAT_FINAL_ASSEMBLY));
+      PetscCall(MatAssemblyEnd(A_, MAT_FINAL_ASSEMBLY));
+      PetscCall(KSPSetOperators(ksp_, A_, A_));
+      PetscFunctionReturn(0);
+    };
+    petsc_check(finish(), "matrix assembly");
+    matrix_valid_ = true;
+    matrix_ck_ = c_stiff;
+    matrix_cm_ = c_mass;
+  }
+  petsc_check(PetscLogEventEnd(ev, 0, 0, 0, 0), "PetscLogEventEnd");
+}
+
+}  // namespace shellfe
