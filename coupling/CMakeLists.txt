@@ -4,6 +4,7 @@
 add_library(dspile_coupling STATIC
   shell_mesh.cpp
   message.cpp
+  coupling_scheme.cpp
   polling.cpp
   mpi_transport.cpp
   inprocess_transport.cpp

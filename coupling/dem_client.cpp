@@ -21,8 +21,13 @@ Message DemClient::expect(MessageType type, const std::string &awaited, std::int
 const ShellMesh &DemClient::handshake(const HandshakeRequest &req) {
   Message hello;
   hello.type = MessageType::Hello;
-  hello.ints = {kProtocolVersion, kUnitsSI, req.interval_steps};
-  hello.value = req.dt;
+  hello.ints = {kProtocolVersion, kUnitsSI};
+  CouplingScheme scheme;
+  scheme.interval_steps = req.interval_steps;
+  scheme.dt = req.dt;
+  scheme.extrapolated_motion = req.extrapolated_motion;
+  scheme.heads = req.heads;
+  encode_scheme(scheme, hello);
   t_->send(hello);
   Message m = expect(MessageType::Mesh, "the FE mesh", 0);
   std::string refusal;

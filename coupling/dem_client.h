@@ -6,15 +6,20 @@
 
 #include <memory>
 
+#include "coupling_scheme.h"
 #include "structure_partner.h"
 #include "transport.h"
 
 namespace dspile {
 namespace coupling {
 
+// The coupling scheme (coupling_scheme.h) and what the DEM input expects of the mesh, sent or checked at the
+// handshake.
 struct HandshakeRequest {
   std::int64_t interval_steps = 1;  // DEM steps per coupling interval
   double dt = 0;                    // DEM time step [s]
+  bool extrapolated_motion = false; // fix shell/couple motion extrapolate (false: hold)
+  std::vector<HeadMotion> heads;    // prescribed head motion (empty: the DEM input states none)
   // Optional expectations of the DEM input (-1: none). A mesh with other counts is refused at the handshake.
   std::int64_t expect_nodes = -1;
   std::int64_t expect_elements = -1;

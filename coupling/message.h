@@ -1,8 +1,11 @@
 // Messages of the dspile coupling protocol (DEM side <-> structure side), independent of the transport.
 //
 // Protocol (version kProtocolVersion), all quantities SI (m, s, N):
-//   DEM -> S  Hello      ints {version, units, interval_steps}, value = DEM time step [s]
-//   S -> DEM  Mesh       the FE mesh (encode_mesh), or Abort(reason) if version/units differ
+//   DEM -> S  Hello      ints {version, units, interval_steps, motion (0 hold, 1 extrapolate), heads},
+//                        value = DEM time step [s], reals = velocity per head, text = "SET DOF" per head
+//                        (the coupling scheme, coupling_scheme.h)
+//   S -> DEM  Mesh       the FE mesh (encode_mesh), or Abort(reason) if version/units differ or the structure's
+//                        input contradicts the scheme
 //   DEM -> S  MeshAck    ints {nodes, elements, checksum} of the mesh the DEM side received and accepted,
 //                        or Abort(reason) if it refuses the mesh (counts/checksum not as expected)
 //   S -> DEM  Ready      (or Abort(reason) if the acknowledged counts/checksum differ from the structure's)
@@ -32,7 +35,8 @@
 namespace dspile {
 namespace coupling {
 
-constexpr std::int64_t kProtocolVersion = 2;  // 2: SaveState / StateBlob / RestoreState
+// 2: SaveState / StateBlob / RestoreState; 3: the coupling scheme (motion law, heads) in Hello
+constexpr std::int64_t kProtocolVersion = 3;
 constexpr std::int64_t kUnitsSI = 1;  // the only unit system: m, kg, s, N
 
 enum class MessageType : std::int64_t {

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "coupling_scheme.h"
 #include "shell_mesh.h"
 
 namespace dspile {
@@ -29,6 +30,11 @@ struct PartnerStateBlob {
 class StructurePartner {
  public:
   virtual ~StructurePartner() = default;
+
+  // The coupling scheme the DEM input states (Hello), before mesh(). A partner whose own input states another
+  // motion law or other heads throws (std::exception) with a message naming both; one whose input states none takes
+  // the DEM side's. Default: accepted (the partner has no scheme of its own).
+  virtual void accept_scheme(const CouplingScheme &) {}
 
   // The reference FE mesh (mid-surface), plates (thickness, sand side) and reaction set names. Called once.
   virtual ShellMesh mesh() = 0;

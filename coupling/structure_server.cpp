@@ -76,8 +76,10 @@ std::vector<Message> StructureServer::handle(const Message &m) {
         if (m.ints[1] != kUnitsSI)
           return refuse("unit system mismatch: DEM side uses unit code " + std::to_string(m.ints[1]) +
                         ", the structure needs SI (code " + std::to_string(kUnitsSI) + ")");
-        interval_ = m.ints[2];
-        dem_dt_ = m.value;
+        const CouplingScheme scheme = decode_scheme(m);
+        interval_ = scheme.interval_steps;
+        dem_dt_ = scheme.dt;
+        if (scheme.stated) partner_.accept_scheme(scheme);
         mesh_ = partner_.mesh();
         mesh_.validate();
         checksum_ = mesh_.checksum();

@@ -1,5 +1,6 @@
 #include "shell_couple_options.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
@@ -105,6 +106,19 @@ ShellCoupleOptions parse_shell_couple_options(int narg, char **arg) {
       i += 2 + n;
       continue;
     }
+    if (kw == "head") {
+      // head SET DOF velocity V: the partner prescribes SET's DOF as V t (t = DEM time since the coupling started)
+      w.need(i, 4, "head");
+      if (w.text(i + 3) != "velocity") illegal("head " + w.text(i + 1) + " " + w.text(i + 2) + " '" + w.text(i + 3) + "' (syntax: head SET DOF velocity V)");
+      dspile::coupling::HeadMotion h;
+      h.set = w.text(i + 1);
+      h.dof = w.text(i + 2);
+      h.velocity = w.number(i + 4, "head velocity", -1e300);
+      if (!std::isfinite(h.velocity)) illegal("head velocity '" + w.text(i + 4) + "' (need a finite number)");
+      o.heads.push_back(h);
+      i += 5;
+      continue;
+    }
     if (kw == "interface_stiffness") {
       i += 1 + parse_stiffness(w, i, o.stiffness);
       continue;
@@ -117,7 +131,7 @@ ShellCoupleOptions parse_shell_couple_options(int narg, char **arg) {
     if (!known)
       illegal("unknown keyword '" + kw +
               "' (allowed: partner, args, nprocs, every, timeout, rebuild_fraction, stl_prefix, "
-              "expect_nodes, expect_elements, interface_stiffness, motion, average, meshes)");
+              "expect_nodes, expect_elements, interface_stiffness, motion, head, average, meshes)");
     w.need(i, 1, kw.c_str());
     const int v = i + 1;
     if (kw == "args") {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "coupling_scheme.h"
 #include "interface_stiffness.h"
 
 namespace LAMMPS_NS {
@@ -22,6 +23,7 @@ struct ShellCoupleOptions {
   long long every = 1;                  // DEM steps per exchange
   double rebuild_fraction = 0.25;       // of the neighbour skin
   bool extrapolate = false;             // motion extrapolate: x += v dt between exchanges
+  std::vector<dspile::coupling::HeadMotion> heads;  // head SET DOF velocity V (sent to the partner)
   bool average = false;                 // average yes: send the mean force of the interval
   std::string stl_prefix;
   std::vector<std::string> mesh_ids;    // mesh fix per plate (empty: the plate names)

@@ -42,6 +42,8 @@ void ShellCouplePartner::handshake(const ShellCoupleOptions &o, double dt) {
   cpl::HandshakeRequest req;
   req.interval_steps = o.every;
   req.dt = dt;
+  req.extrapolated_motion = o.extrapolate;
+  req.heads = o.heads;
   req.expect_nodes = o.expect_nodes;
   req.expect_elements = o.expect_elements;
   client_->handshake(req);

@@ -26,7 +26,7 @@ shellfe::Problem partner_problem(const shellfe::Problem &p) {
 ShellfePartner::ShellfePartner(const shellfe::Problem &problem, std::vector<ShellfePlate> plates,
                                std::vector<std::string> reaction_sets, std::vector<PrescribedMotion> motions,
                                MPI_Comm comm)
-    : solver_(new shellfe::Solver(partner_problem(problem), comm)), motions_(std::move(motions)) {
+    : comm_(comm), solver_(new shellfe::Solver(partner_problem(problem), comm)), motions_(std::move(motions)) {
   const std::vector<shellfe::Vec3> &X = solver_->reference_coordinates();
   for (std::size_t i = 0; i < X.size(); ++i) {
     mesh_.node_ids.push_back(static_cast<std::int64_t>(i) + 1);  // FE node ids: 1-based shellfe indices
@@ -61,7 +61,52 @@ std::vector<PrescribedMotion> partner_motions(const Problem &p) {
 
 ShellfePartner::ShellfePartner(const shellfe::Problem &problem, MPI_Comm comm)
     : ShellfePartner(problem, partner_plates(problem), problem.partner.reactions, partner_motions(problem), comm) {
-  extrapolated_motion_ = problem.partner.extrapolated_motion;
+  stated_motion_ = problem.partner.extrapolated_motion;
+  extrapolated_motion_ = stated_motion_.value_or(false);
+}
+
+namespace {
+std::vector<cpl::HeadMotion> as_scheme_heads(const std::vector<PrescribedMotion> &motions) {
+  std::vector<cpl::HeadMotion> out;
+  for (const PrescribedMotion &m : motions) out.push_back({m.set, dof_name(m.dof), m.velocity});
+  return out;
+}
+}  // namespace
+
+void ShellfePartner::accept_scheme(const cpl::CouplingScheme &scheme) {
+  const std::string mismatch = "coupling scheme mismatch at the handshake: the DEM side (fix shell/couple) states ";
+  if (stated_motion_ && *stated_motion_ != scheme.extrapolated_motion)
+    throw Error(mismatch + "motion " + cpl::motion_name(scheme.extrapolated_motion) +
+                ", the structure's input states partner motion " + cpl::motion_name(*stated_motion_));
+  stated_motion_ = extrapolated_motion_ = scheme.extrapolated_motion;
+  if (scheme.heads.empty()) return;  // the DEM input states no head motion: this partner's own, if any
+  std::vector<PrescribedMotion> heads;
+  for (const cpl::HeadMotion &h : scheme.heads) {
+    solver_->problem().mesh.node_set(h.set);  // throws Error naming an unknown set
+    heads.push_back({h.set, dof_from_name(h.dof), h.velocity});
+  }
+  bool same = heads.size() == motions_.size();
+  for (std::size_t k = 0; same && k < heads.size(); ++k)
+    same = heads[k].set == motions_[k].set && heads[k].dof == motions_[k].dof && heads[k].velocity == motions_[k].velocity;
+  if (!motions_.empty() && !same)
+    throw Error(mismatch + "head " + cpl::describe_heads(scheme.heads) + ", the structure's input states partner head " +
+                cpl::describe_heads(as_scheme_heads(motions_)));
+  if (motions_.empty()) take_heads(heads);
+}
+
+// The DEM side's heads on a partner whose input states none: each head dof becomes a prescribed dof (value 0 until
+// the first exchange moves it, unless the input fixes it already or a spring holds it), as the input reader does
+// for `partner head`, and the solver is built again with them (before the first exchange: nothing is lost).
+void ShellfePartner::take_heads(const std::vector<PrescribedMotion> &heads) {
+  shellfe::Problem q = solver_->problem();
+  for (const PrescribedMotion &h : heads) {
+    if (q.spring_on(h.set, h.dof)) continue;
+    bool given = false;
+    for (const Prescribed &c : q.prescribed) given = given || (c.set == h.set && c.dof == h.dof);
+    if (!given) q.prescribed.push_back({h.set, h.dof, 0.0});
+  }
+  solver_.reset(new shellfe::Solver(partner_problem(q), comm_));
+  motions_ = heads;
 }
 
 void ShellfePartner::set_forces(std::int64_t, const std::vector<double> &f, const std::vector<double> &k) {

@@ -7,6 +7,7 @@
 #define SHELLFE_PARTNER_SHELLFE_PARTNER_H
 
 #include <memory>
+#include <optional>
 
 #include "shellfe/solver.h"
 #include "structure_partner.h"
@@ -48,10 +49,17 @@ class ShellfePartner : public dspile::coupling::StructurePartner {
   const std::vector<double> &offsets() const { return offsets_; }
   double time() const { return time_; }
   // The DEM face moves on with the sent velocities between exchanges (fix shell/couple motion extrapolate):
-  // anchor the interface springs at the extrapolated state (default: at the sent state).
-  void set_extrapolated_motion(bool on) { extrapolated_motion_ = on; }
+  // anchor the interface springs at the extrapolated state (default: at the sent state). Stating it here, as the
+  // input's `partner motion` does, makes a DEM side that states the other law be refused at the handshake.
+  void set_extrapolated_motion(bool on) { stated_motion_ = extrapolated_motion_ = on; }
+  // The DEM side's scheme (Hello): refuses (shellfe::Error naming both values) a motion law or heads other than
+  // this partner's own; takes the DEM side's where this partner states none.
+  void accept_scheme(const dspile::coupling::CouplingScheme &scheme) override;
 
  private:
+  void take_heads(const std::vector<PrescribedMotion> &heads);
+
+  MPI_Comm comm_;
   std::unique_ptr<shellfe::Solver> solver_;
   dspile::coupling::ShellMesh mesh_;
   std::vector<PrescribedMotion> motions_;
@@ -59,6 +67,7 @@ class ShellfePartner : public dspile::coupling::StructurePartner {
   double time_ = 0, last_dt_ = 0;
   std::vector<double> prev_face_;
   bool extrapolated_motion_ = false;
+  std::optional<bool> stated_motion_;  // the motion law this partner's input states, if any
   std::vector<double> pending_k_;   // interface stiffness of the last set_forces, applied in advance
 };
 

@@ -93,7 +93,6 @@ fix A.v1 clamp
 analysis static linear steps 1
 partner plate A sand_side 1
 partner reaction A.u0
-partner motion extrapolate
 """
 MOCK_PLATE = '--k 1e4 --plate base 0 0 -0.0005 0.02 0 0 0 0.02 0 5 5 0.001 1'
 

@@ -13,6 +13,9 @@ Cases:
   spawn_np2   lmp on 2 ranks spawns the partner
   mpmd        mpirun -np 1 lmp ... : -np 1 shellfe -in plates.in -partner
   bad_partner_input   a partner input error (sand_side 2) stops the DEM run at the handshake with the message
+  scheme_motion       the partner input states `partner motion extrapolate`, the fix motion hold (default): refused
+                      at the handshake, the message names both
+  scheme_head         the fix states `head A.v1 ux velocity 0.04`, the partner input 0.05: refused, both named
   no_dem_side         `shellfe -in plates.in -partner` started alone: clear error
   newton_fails        the partner's Newton does not converge (max_iter 1, no cutbacks) at the first exchange: the
                       partner answers with Abort, both sides end with the Newton message and the step
@@ -183,6 +186,24 @@ def main():
     rc, out, _ = run(MPIEXEC + ['-np', '1', LMP, '-in', 'in.plate'], w)
     check('bad partner input: DEM run stops with the partner\'s message',
           rc not in (0, None) and 'ERROR' in out and "sand_side '2' not allowed" in out, out[-1500:])
+    # The coupling scheme is the DEM input's (sent at the handshake): a partner input that states another motion law
+    # or another head velocity is refused, and the message names both values.
+    spawn = f'partner spawn {SHELLFE} args "-in plates.in -partner"'
+    for name, plates, partner, want in [
+            ('scheme_motion', PLATES + 'partner motion extrapolate\n', spawn,
+             ['states motion hold', 'partner motion extrapolate']),
+            ('scheme_head', PLATES, spawn + ' head A.v1 ux velocity 0.04',
+             ['states head A.v1 ux velocity 0.04', f'partner head A.v1 ux velocity {V_HEAD!r}'])]:
+        w = os.path.join(d, name)
+        os.makedirs(w)
+        open(os.path.join(w, 'plates.in'), 'w').write(plates)
+        open(os.path.join(w, 'in.plate'), 'w').write(INPUT.format(partner=partner, dt=DT, every=EVERY, thermo=100,
+                                                                  steps=100))
+        rc, out, _ = run(MPIEXEC + ['-np', '1', LMP, '-in', 'in.plate'], w)
+        errs = [l for l in out.splitlines() if 'ERROR' in l and 'coupling scheme mismatch' in l]
+        check(f'{name}: DEM run refused at the handshake, both values named',
+              rc not in (0, None) and any(all(x in l for x in want) for l in errs), out[-1500:])
+        print(f'     {name}: ' + (errs[0].strip() if errs else '(no message)'))
     # Newton failure in partner mode: an Abort with the solver's message, the DEM run stops at that step (no hang).
     w = os.path.join(d, 'newton_fails')
     os.makedirs(w)

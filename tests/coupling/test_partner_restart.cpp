@@ -48,6 +48,7 @@ std::unique_ptr<cpl::DemClient> connect(ShellfePartner &p) {
   cpl::HandshakeRequest req;
   req.interval_steps = 10;
   req.dt = 2e-5;
+  req.extrapolated_motion = true;  // the partner's own (make_partner): the DEM side must state the same
   c->handshake(req);
   return c;
 }
@@ -146,6 +147,7 @@ TEST(PartnerNonFinite, DemSideDoesNotSendNanForcesAndTellsThePartner) {
   cpl::DemClient c{std::unique_ptr<cpl::Transport>(t)};
   cpl::HandshakeRequest req;
   req.interval_steps = 10;
+  req.extrapolated_motion = true;
   c.handshake(req);
   std::vector<double> f(3 * c.mesh().num_nodes(), 0.0);
   f[3 * 4 + 1] = std::numeric_limits<double>::quiet_NaN();

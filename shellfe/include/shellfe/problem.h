@@ -2,6 +2,7 @@
 // (shellfe/input.h) or directly in C++ by a partner (the coupling layer, the tests).
 #pragma once
 #include <Eigen/Dense>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -102,8 +103,9 @@ struct PartnerSpec {
   std::vector<std::string> reactions;  // node sets whose reaction forces are sent with every state
   // The DEM side's motion between exchanges (fix shell/couple `motion`): false = hold (the face stays where it
   // was sent), true = extrapolate (it moves on with the sent velocities). The interface springs are anchored
-  // where the DEM face was at the exchange step: the sent state, or the sent state moved on by v dt.
-  bool extrapolated_motion = false;
+  // where the DEM face was at the exchange step: the sent state, or the sent state moved on by v dt. Unset: the
+  // input does not state it and the partner takes the DEM side's (sent at the handshake).
+  std::optional<bool> extrapolated_motion;
 };
 
 struct Problem {
