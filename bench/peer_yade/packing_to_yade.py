@@ -15,6 +15,7 @@ Plain python3 (no YADE, no numpy), so it is imported by triaxial_yade.py inside 
     python3 packing_to_yade.py PACKING.data            # summary: N, box, radius classes, porosity
     python3 packing_to_yade.py PACKING.data OUT.txt    # also: "x y z r rho" per line, box origin moved to 0
 """
+import argparse
 import math
 import sys
 
@@ -123,17 +124,18 @@ def read_packing(path):
 
 
 def main(argv):
-    if len(argv) not in (2, 3):
-        print(__doc__)
-        return 2
-    p = read_packing(argv[1])
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument('packing', help='a LIGGGHTS write_data file')
+    ap.add_argument('out', nargs='?', help='also write "x y z r rho" per line here')
+    a = ap.parse_args(argv[1:])
+    p = read_packing(a.packing)
     cls = p.radius_classes()
     print('%s: %d particles, box %.6e x %.6e x %.6e m (origin %s), porosity %.4f' %
-          (argv[1], p.n, p.L[0], p.L[1], p.L[2], ' '.join('%.3e' % v for v in p.lo), p.porosity()))
+          (a.packing, p.n, p.L[0], p.L[1], p.L[2], ' '.join('%.3e' % v for v in p.lo), p.porosity()))
     print('radius classes: %d, %.4e .. %.4e m; densities %s kg/m3' %
           (len(cls), min(p.r), max(p.r), ' '.join('%g' % v for v in sorted(set(p.rho)))))
-    if len(argv) == 3:
-        with open(argv[2], 'w') as f:
+    if a.out:
+        with open(a.out, 'w') as f:
             f.write('# box %.16e %.16e %.16e\n# x y z r rho (m, kg/m3)\n' % tuple(p.L))
             for x, r, rho in zip(p.pos, p.r, p.rho):
                 f.write('%.16e %.16e %.16e %.16e %g\n' % (x[0], x[1], x[2], r, rho))
