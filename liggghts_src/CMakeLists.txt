@@ -12,7 +12,14 @@ file(GLOB DSPILE_LIGGGHTS_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/models/*.cpp)
 
+# dspile reads non-public members of libliggghts 3.8.0 (liggghts_internals.h): stop here on another version.
+include(${PROJECT_SOURCE_DIR}/cmake/CheckLiggghtsVersion.cmake)
+dspile_check_liggghts_version(${LIGGGHTS_LIBRARY})
+dspile_check_liggghts_layout(${CMAKE_CURRENT_SOURCE_DIR}/liggghts_internals.cpp
+                             "${CMAKE_CURRENT_SOURCE_DIR};${DSPILE_STYLE_DIR};${LIGGGHTS_INCLUDE_DIR}")
+
 add_library(dspile_liggghts STATIC
+  liggghts_internals.cpp
   register_contact_styles.cpp
   register_fix_styles.cpp
   register_coupling_styles.cpp

@@ -1,5 +1,9 @@
 // Reading a private data member of a libliggghts class without rebuilding LIGGGHTS.
 //
+// Superseded by liggghts_internals.h, which names every non-public member dspile reads (the Variable members of
+// commands/check_variables.cpp and Modify::fix_map of tests/fixes/test_fix_support.cpp too); those two files still
+// use this header directly and move to liggghts_internals.h with their owners' next change.
+//
 // LIGGGHTS keeps its fix and compute style tables (Modify::fix_map, Modify::compute_map) private and fills
 // them at compile time from style_fix.h / style_compute.h. dspile is a run-time add-on to Debian's
 // libliggghts, so lmp must insert its styles into those tables after the LAMMPS object is built.

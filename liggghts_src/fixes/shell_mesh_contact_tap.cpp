@@ -7,13 +7,7 @@
 
 #include "atom.h"
 #include "fix_mesh_surface.h"
-#include "private_access.h"
-
-namespace dspile {
-typedef std::map<std::string, LAMMPS_NS::MeshModule *> MeshModuleMap;
-DSPILE_PRIVATE_MEMBER(MeshModulesTag, LAMMPS_NS::FixMeshSurface, MeshModuleMap, active_mesh_modules)
-DSPILE_PRIVATE_MEMBER(MeshModuleOrderTag, LAMMPS_NS::FixMeshSurface, std::vector<std::string>, mesh_module_order)
-}  // namespace dspile
+#include "liggghts_internals.h"
 
 namespace LAMMPS_NS {
 
@@ -27,9 +21,8 @@ ShellMeshContactTap::ShellMeshContactTap(LAMMPS *lmp, int &iarg, FixMeshSurface 
 ShellMeshContactTap *ShellMeshContactTap::install(LAMMPS *lmp, FixMeshSurface *fix_mesh, int groupbit) {
   int iarg = 0;
   ShellMeshContactTap *tap = new ShellMeshContactTap(lmp, iarg, fix_mesh, groupbit);
-  dspile::MeshModuleMap &modules = fix_mesh->*get(dspile::MeshModulesTag{});
-  std::vector<std::string> &order = fix_mesh->*get(dspile::MeshModuleOrderTag{});
-  modules[kTapName] = tap;
+  dspile::internals::mesh_modules(*fix_mesh)[kTapName] = tap;
+  std::vector<std::string> &order = dspile::internals::mesh_module_order(*fix_mesh);
   order.insert(order.begin(), kTapName);
   return tap;
 }
@@ -37,9 +30,8 @@ ShellMeshContactTap *ShellMeshContactTap::install(LAMMPS *lmp, FixMeshSurface *f
 void ShellMeshContactTap::uninstall(ShellMeshContactTap *tap) {
   if (!tap) return;
   FixMeshSurface *fm = tap->fix_mesh;
-  dspile::MeshModuleMap &modules = fm->*get(dspile::MeshModulesTag{});
-  std::vector<std::string> &order = fm->*get(dspile::MeshModuleOrderTag{});
-  modules.erase(kTapName);
+  dspile::internals::mesh_modules(*fm).erase(kTapName);
+  std::vector<std::string> &order = dspile::internals::mesh_module_order(*fm);
   order.erase(std::remove(order.begin(), order.end(), std::string(kTapName)), order.end());
   delete tap;
 }

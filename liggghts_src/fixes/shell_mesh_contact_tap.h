@@ -4,8 +4,7 @@
 // fix wall/gran hands each particle-wall force, the vector from the particle centre to the contact point and the
 // local triangle index to FixMeshSurface::add_particle_contribution, which passes them to the mesh's modules in
 // order (the stress module sums them per triangle). LIGGGHTS 3.8 has no public way to add a module to an
-// existing mesh fix, so install() inserts this one at the front of the module list through the private-access
-// idiom (private_access.h); at the front it sees the force before the stress module negates it in place.
+// existing mesh fix, so install() inserts this one at the front of the module list (liggghts_internals.h); at the front it sees the force before the stress module negates it in place.
 #ifndef DSPILE_SHELL_MESH_CONTACT_TAP_H
 #define DSPILE_SHELL_MESH_CONTACT_TAP_H
 

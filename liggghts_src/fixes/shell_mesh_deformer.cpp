@@ -7,22 +7,8 @@
 #include "fix_mesh_surface.h"
 #include "lammps.h"
 #include "mesh_mover.h"
-#include "private_access.h"
+#include "liggghts_internals.h"
 #include "tri_mesh.h"
-
-namespace dspile {
-// SurfaceMesh<3,5>::recalc{Local,Ghost}SurfProperties are protected: explicit instantiation may name them.
-struct RecalcLocalTag {
-  typedef void (LAMMPS_NS::SurfaceMeshBase::*type)();
-  friend type get(RecalcLocalTag);
-};
-template struct PrivateMemberRob<RecalcLocalTag, &LAMMPS_NS::SurfaceMeshBase::recalcLocalSurfProperties>;
-struct RecalcGhostTag {
-  typedef void (LAMMPS_NS::SurfaceMeshBase::*type)();
-  friend type get(RecalcGhostTag);
-};
-template struct PrivateMemberRob<RecalcGhostTag, &LAMMPS_NS::SurfaceMeshBase::recalcGhostSurfProperties>;
-}  // namespace dspile
 
 namespace LAMMPS_NS {
 
@@ -124,9 +110,7 @@ void ShellMeshDeformer::apply(const std::vector<double> &pos, const std::vector<
       }
     }
   mesh_->updateCenterRbound(0, nall);
-  SurfaceMeshBase *surface = mesh_;
-  (surface->*get(dspile::RecalcLocalTag{}))();
-  (surface->*get(dspile::RecalcGhostTag{}))();
+  dspile::internals::recalc_surface_properties(*fix_mesh_);
 }
 
 }  // namespace LAMMPS_NS

@@ -7,7 +7,7 @@
 //  - writes positions and velocities into every copy, reached through a MeshMover (a friend of the mesh class,
 //    which exposes the node and velocity arrays),
 //  - recomputes centres, bounding radii, edge vectors, normals and areas with SurfaceMesh's own protected routines
-//    (reached with the private-access idiom), and
+//    (liggghts_internals.h), and
 //  - registers the mesh as moving, so that fix neighlist/mesh keeps its skin-based lists and LIGGGHTS itself
 //    rebuilds them once a node has moved half the skin (MultiNodeMesh::decideRebuild).
 // Not updated: which edges/corners are "active" (decided from coplanarity when the mesh is read); see the doc page.
