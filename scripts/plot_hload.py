@@ -14,7 +14,6 @@ import glob
 import os
 import re
 import sys
-import xml.etree.ElementTree as ET
 
 import matplotlib
 matplotlib.use('Agg')
@@ -34,17 +33,18 @@ def interp(xs, ys, x):
 
 
 def read_vtp(path):
-    """Particle ids and positions from a LIGGGHTS dump custom/vtk .vtp (ascii)."""
-    root = ET.parse(path).getroot()
-    piece = root.find('.//Piece')
-    pts = [float(v) for v in piece.find('Points/DataArray').text.split()]
-    ids = None
-    for arr in piece.find('PointData'):
-        if arr.get('Name') == 'id':
-            ids = [int(float(v)) for v in arr.text.split()]
-    if ids is None:
-        sys.exit(f'{path}: no id array')
-    return {i: pts[3 * k:3 * k + 3] for k, i in enumerate(ids)}
+    """Particle ids and positions from a LIGGGHTS dump custom/vtk .vtp, read by VTK's own reader (python3-vtk9)."""
+    import vtk
+    from vtk.util.numpy_support import vtk_to_numpy
+    reader = vtk.vtkXMLPolyDataReader()
+    reader.SetFileName(path)
+    reader.Update()
+    grid = reader.GetOutput()
+    ids = grid.GetPointData().GetArray('id')
+    if grid.GetNumberOfPoints() == 0 or ids is None:
+        sys.exit(f'{path}: no particles or no id array')
+    pts = vtk_to_numpy(grid.GetPoints().GetData()).ravel().tolist()
+    return {int(i): pts[3 * k:3 * k + 3] for k, i in enumerate(vtk_to_numpy(ids))}
 
 
 def figure_load(out, rows):
