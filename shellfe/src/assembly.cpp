@@ -6,6 +6,21 @@ namespace shellfe {
 
 using detail::petsc_check;
 
+void Solver::element_state(int e, std::array<Vec3, 4> &u, std::array<Mat3, 4> &R) const {
+  const auto &q = problem_.mesh.quads[e];
+  for (int a = 0; a < 4; ++a) u[a] = u_[q[a]], R[a] = R_[q[a]];
+}
+
+Vec24 Solver::element_linear_dofs(int e) const {
+  const auto &q = problem_.mesh.quads[e];
+  Vec24 d;
+  for (int a = 0; a < 4; ++a) {
+    d.segment<3>(6 * a) = u_[q[a]];
+    d.segment<3>(6 * a + 3) = theta_[q[a]];
+  }
+  return d;
+}
+
 // Internal forces of the current state (replicated on all ranks) and, if asked, the operator
 // c_stiff * K_tangent + c_mass * M assembled in parallel with constraint rows.
 void Solver::internal(std::vector<double> &f, bool matrix, double c_stiff, double c_mass) {
@@ -23,20 +38,16 @@ void Solver::internal(std::vector<double> &f, bool matrix, double c_stiff, doubl
     Vec24 fe;
     Mat24 Ke;
     if (nl) {
-      std::array<Vec3, 4> x = {u_[q[0]], u_[q[1]], u_[q[2]], u_[q[3]]};
-      std::array<Mat3, 4> R = {R_[q[0]], R_[q[1]], R_[q[2]], R_[q[3]]};
+      std::array<Vec3, 4> x;
+      std::array<Mat3, 4> R;
+      element_state(e, x, R);
       if (assemble)
         Ke = elems_[e].tangent(x, R, &fe);
       else
         fe = elems_[e].internal_force(x, R);
     } else {
-      Vec24 d;
-      for (int a = 0; a < 4; ++a) {
-        d.segment<3>(6 * a) = u_[q[a]];
-        d.segment<3>(6 * a + 3) = theta_[q[a]];
-      }
       Ke = elems_[e].linear_stiffness();
-      fe = Ke * d;
+      fe = Ke * element_linear_dofs(e);
     }
     for (int a = 0; a < 4; ++a)
       for (int c = 0; c < 6; ++c) floc[6 * q[a] + c] += fe(6 * a + c);

@@ -242,19 +242,14 @@ std::vector<double> Solver::internal_force() const {
 std::vector<Resultants> Solver::element_resultants() const {
   std::vector<Resultants> out(elems_.size());
   for (size_t e = 0; e < elems_.size(); ++e) {
-    const auto &q = problem_.mesh.quads[e];
     Vec24 d;
     if (problem_.analysis.nonlinear) {
-      std::array<Vec3, 4> x = {u_[q[0]], u_[q[1]], u_[q[2]], u_[q[3]]};
-      std::array<Mat3, 4> R = {R_[q[0]], R_[q[1]], R_[q[2]], R_[q[3]]};
+      std::array<Vec3, 4> x;
+      std::array<Mat3, 4> R;
+      element_state((int)e, x, R);
       d = elems_[e].deformation(x, R);
     } else {
-      Vec24 g;
-      for (int a = 0; a < 4; ++a) {
-        g.segment<3>(6 * a) = u_[q[a]];
-        g.segment<3>(6 * a + 3) = theta_[q[a]];
-      }
-      d = elems_[e].to_initial_local(g);
+      d = elems_[e].to_initial_local(element_linear_dofs((int)e));
     }
     out[e] = elems_[e].local().resultants(d);
   }

@@ -125,6 +125,10 @@ class Solver {
   double dof_value(int d) const;
   double support_force(int d) const;  // support spring force k (u - anchor) on dof d (0 without a spring)
   void internal(std::vector<double> &f, bool matrix, double c_stiff, double c_mass);
+  // The current state of element e's four nodes: displacements and rotations (nonlinear), or the 24 global dofs
+  // u, theta per node (linear)
+  void element_state(int e, std::array<Vec3, 4> &u, std::array<Mat3, 4> &R) const;
+  Vec24 element_linear_dofs(int e) const;
   SolveInfo newton(const std::vector<double> &fe, const std::vector<double> &pv, const Dynamic *dyn);
   SolveInfo solve_static_ramp(int steps);  // solve_static without its retry
   // Static load step from (fe0, pv0) to (fe1, pv1); on Newton failure retried as two halves, `depth` times.
