@@ -18,6 +18,7 @@ PACKAGES=(
   nlohmann-json3-dev                    # JSON reading and writing in the closure tool (dspile-closure)
   python3-psutil                        # process memory (RSS) of lmp and shellfe in the benchmarks and the soak
   yade                                  # YADE, the DEM peer code the sand behaviour is checked against
+  clang libclang-rt-14-dev              # libFuzzer builds of the readers (scripts/fuzz.sh); the runtime is only recommended
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -7,6 +7,9 @@
 #              coupling messages) and of the programs
 include(${CMAKE_CURRENT_SOURCE_DIR}/support/DspileTesting.cmake)
 
+# libFuzzer builds of the reader fuzz targets (tests/fuzz/libfuzzer/, scripts/fuzz.sh): clang only, off by default.
+option(DSPILE_LIBFUZZER "Build the libFuzzer targets of the readers (clang; scripts/fuzz.sh)" OFF)
+
 # The repository is self-contained: no tracked file outside results/ reads or names the folder that used to sit
 # beside the checkout (data/ and doc/reference.md hold what was there).
 add_test(NAME repo_self_contained

@@ -20,3 +20,22 @@ dspile_add_run_test(NAME fuzz_programs_couple
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_programs.py
           --only lmp_couple --mock $<TARGET_FILE:dspile-mock-structure>
   PROCESSORS 2 LABELS fuzz coupling)
+
+# The libFuzzer targets (tests/fuzz/libfuzzer/) replayed on their committed corpus and on every crash libFuzzer
+# found (tests/fuzz/corpus/<target>/, tests/fuzz/regressions/<target>/), with any compiler: fuzz_regressions.
+set(FUZZ_TARGET_SOURCES libfuzzer/fuzz_shellfe_input.cpp libfuzzer/fuzz_shellfe_quad_mesh.cpp
+    libfuzzer/fuzz_closure_setup.cpp libfuzzer/fuzz_closure_data.cpp libfuzzer/fuzz_coupling_mesh.cpp)
+add_executable(fuzz_replay libfuzzer/fuzz_replay.cpp ${FUZZ_TARGET_SOURCES} ${FUZZ_CLOSURE_SOURCES})
+target_include_directories(fuzz_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/libfuzzer ${PROJECT_SOURCE_DIR}/closure/src)
+target_compile_definitions(fuzz_replay PRIVATE DSPILE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(fuzz_replay PRIVATE shellfe_lib dspile_coupling)
+add_test(NAME fuzz_regressions COMMAND fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+dspile_test_shape(fuzz_regressions LABELS unit fuzz quick)
+
+if(DSPILE_LIBFUZZER)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    add_subdirectory(libfuzzer)
+  else()
+    message(WARNING "DSPILE_LIBFUZZER=ON needs clang (CXX=clang++); the libFuzzer targets are not built")
+  endif()
+endif()

@@ -23,6 +23,7 @@
 
 #include "closure_error.h"
 #include "csv_table.h"
+#include "fuzz_meshes.h"
 #include "fuzz_mutate.h"
 #include "measured_data.h"
 #include "message.h"
@@ -282,20 +283,12 @@ void mutate_message(cpl::Message &m, fuzz::Rng &r) {
   }
 }
 
-dspile_test::GridPlate plate(const std::string &name, double z, int side) {
-  dspile_test::GridPlate g;
-  g.name = name;
-  g.origin = {{0, 0, z}};
-  g.sand_side = side;
-  return g;
-}
+const auto plate = fuzz::grid_plate;
 
 }  // namespace
 
 TEST(FuzzReaders, CouplingMeshMessage) {
-  const std::vector<cpl::Message> seeds = {cpl::encode_mesh(dspile_test::make_grid_mesh({plate("a", 0, 1)})),
-                                           cpl::encode_mesh(dspile_test::make_grid_mesh({plate("a", 0, 1),
-                                                                                         plate("b", 0.1, -1)}))};
+  const std::vector<cpl::Message> seeds = fuzz::seed_mesh_messages();
   // The text fuzzer's plumbing (case numbers, crash report, timing) with the message mutated in place: the text
   // argument only picks the case's generator.
   auto s = fuzz::run("coupling_mesh", {"x"}, 1000, [&](const std::string &text) {
