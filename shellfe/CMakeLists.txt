@@ -25,7 +25,7 @@ add_library(shellfe::shellfe ALIAS shellfe_lib)
 
 # shellfe as the structure partner of the coupling (StructurePartner adapter). dspile_coupling is defined later
 # (coupling/ is added after shellfe/); target names in target_link_libraries are resolved at generation time.
-add_library(shellfe_partner STATIC partner/shellfe_partner.cpp)
+add_library(shellfe_partner STATIC partner/shellfe_partner.cpp partner/partner_spec.cpp)
 target_include_directories(shellfe_partner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/partner)
 target_link_libraries(shellfe_partner PUBLIC shellfe_lib dspile_coupling)
 

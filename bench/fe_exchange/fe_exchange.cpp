@@ -69,7 +69,8 @@ int run(const char *path) {
   shellfe::ShellfePartner partner(p, PETSC_COMM_WORLD);
   const dspile::coupling::ShellMesh mesh = partner.mesh();
   const int N = (int)mesh.num_nodes();
-  const double v_head = p.partner.heads.empty() ? 0.0 : p.partner.heads[0].velocity;
+  const shellfe::PartnerSpec spec = shellfe::read_partner_spec(p);
+  const double v_head = spec.heads.empty() ? 0.0 : spec.heads[0].velocity;
   // node areas (A/4 of each element), the direction toward the sand (the contact-face offset), the sand's nodes
   std::vector<double> area(N, 0.0), toward(3 * N, 0.0);
   for (const auto &q : p.mesh.quads) {

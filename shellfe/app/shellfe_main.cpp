@@ -37,6 +37,8 @@ static int run(const char *path) {
   int rank;
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
   shellfe::Problem p = shellfe::read_input(path);
+  // A standalone run of a partner input: its `partner` lines are checked and its heads held where they are.
+  shellfe::prescribe_heads(p, shellfe::read_partner_spec(p).heads);
   shellfe::Solver s(p, PETSC_COMM_WORLD);
   PetscBool verbose = PETSC_FALSE;
   PetscOptionsHasName(NULL, "shell_", "-monitor", &verbose);
@@ -147,8 +149,11 @@ static int run_partner(const char *path, MPI_Comm local, MPI_Comm inter) {
   const double timeout_s = 3600.0;
   std::unique_ptr<WritingPartner> partner;
   shellfe::Problem p;
+  shellfe::PartnerSpec spec;
   try {
     p = shellfe::read_input(path);
+    spec = shellfe::read_partner_spec(p);
+    shellfe::prescribe_heads(p, spec.heads);  // the reaction CSV's columns include the heads, as standalone
     partner.reset(new WritingPartner(p, local));
   } catch (const std::exception &e) {  // shellfe errors are collective
     if (rank == 0) std::fprintf(stderr, "ERROR: shellfe partner: %s\n", e.what());
@@ -158,7 +163,7 @@ static int run_partner(const char *path, MPI_Comm local, MPI_Comm inter) {
   }
   if (rank == 0)
     std::printf("shellfe partner: %d nodes, %zu plate(s), %zu head motion(s), %s %s analysis\n",
-                partner->solver().num_nodes(), p.partner.plates.size(), p.partner.heads.size(),
+                partner->solver().num_nodes(), spec.plates.size(), spec.heads.size(),
                 p.analysis.nonlinear ? "nonlinear (co-rotational)" : "linear", p.analysis.dynamic ? "dynamic" : "static");
   return dspile::coupling::serve_structure(*partner, inter, local, timeout_s);
 }

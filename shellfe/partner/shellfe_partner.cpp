@@ -45,23 +45,35 @@ ShellfePartner::ShellfePartner(const shellfe::Problem &problem, std::vector<Shel
   for (std::size_t i = 0; i < face.size(); ++i) offsets_[i] = face[i] - mesh_.coords[i];
 }
 
-std::vector<ShellfePlate> partner_plates(const Problem &p) {
-  if (p.partner.plates.empty())
+std::vector<ShellfePlate> partner_plates(const PartnerSpec &spec) {
+  if (spec.plates.empty())
     throw Error("partner mode: no plate in contact with the sand (add 'partner plate ELEMSET sand_side +1|-1')");
   std::vector<ShellfePlate> out;
-  for (const PartnerSpec::Plate &pl : p.partner.plates) out.push_back({pl.element_set, pl.sand_side});
+  for (const PartnerSpec::Plate &pl : spec.plates) out.push_back({pl.element_set, pl.sand_side});
   return out;
 }
 
-std::vector<PrescribedMotion> partner_motions(const Problem &p) {
+std::vector<PrescribedMotion> partner_motions(const PartnerSpec &spec) {
   std::vector<PrescribedMotion> out;
-  for (const PartnerSpec::Head &h : p.partner.heads) out.push_back({h.set, h.dof, h.velocity});
+  for (const PartnerSpec::Head &h : spec.heads) out.push_back({h.set, h.dof, h.velocity});
   return out;
 }
+
+namespace {
+// The problem with its partner heads prescribed (prescribe_heads), as the partner's solver needs it.
+Problem with_heads(const Problem &p, const PartnerSpec &spec) {
+  Problem q = p;
+  prescribe_heads(q, spec.heads);
+  return q;
+}
+}  // namespace
 
 ShellfePartner::ShellfePartner(const shellfe::Problem &problem, MPI_Comm comm)
-    : ShellfePartner(problem, partner_plates(problem), problem.partner.reactions, partner_motions(problem), comm) {
-  stated_motion_ = problem.partner.extrapolated_motion;
+    : ShellfePartner(problem, read_partner_spec(problem), comm) {}
+
+ShellfePartner::ShellfePartner(const shellfe::Problem &problem, const PartnerSpec &spec, MPI_Comm comm)
+    : ShellfePartner(with_heads(problem, spec), partner_plates(spec), spec.reactions, partner_motions(spec), comm) {
+  stated_motion_ = spec.extrapolated_motion;
   extrapolated_motion_ = stated_motion_.value_or(false);
 }
 
@@ -99,12 +111,9 @@ void ShellfePartner::accept_scheme(const cpl::CouplingScheme &scheme) {
 // for `partner head`, and the solver is built again with them (before the first exchange: nothing is lost).
 void ShellfePartner::take_heads(const std::vector<PrescribedMotion> &heads) {
   shellfe::Problem q = solver_->problem();
-  for (const PrescribedMotion &h : heads) {
-    if (q.spring_on(h.set, h.dof)) continue;
-    bool given = false;
-    for (const Prescribed &c : q.prescribed) given = given || (c.set == h.set && c.dof == h.dof);
-    if (!given) q.prescribed.push_back({h.set, h.dof, 0.0});
-  }
+  std::vector<PartnerSpec::Head> spec_heads;
+  for (const PrescribedMotion &h : heads) spec_heads.push_back({h.set, h.dof, h.velocity});
+  prescribe_heads(q, spec_heads);
   solver_.reset(new shellfe::Solver(partner_problem(q), comm_));
   motions_ = heads;
 }

@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 
+#include "partner_spec.h"
 #include "shellfe/solver.h"
 #include "structure_partner.h"
 
@@ -29,9 +30,10 @@ class ShellfePartner : public dspile::coupling::StructurePartner {
  public:
   ShellfePartner(const shellfe::Problem &problem, std::vector<ShellfePlate> plates,
                  std::vector<std::string> reaction_sets, std::vector<PrescribedMotion> motions, MPI_Comm comm);
-  // Plates, heads and reaction sets from the input's `partner` commands (problem.partner, doc/shellfe.md);
+  // Plates, heads and reaction sets from the input's `partner` commands (read_partner_spec, doc/shellfe.md);
   // throws shellfe::Error if no plate is named.
   ShellfePartner(const shellfe::Problem &problem, MPI_Comm comm);
+  ShellfePartner(const shellfe::Problem &problem, const PartnerSpec &spec, MPI_Comm comm);
   dspile::coupling::ShellMesh mesh() override { return mesh_; }
   void set_forces(std::int64_t step, const std::vector<double> &f, const std::vector<double> &k) override;
   void advance(std::int64_t step, double dt) override;
@@ -71,9 +73,9 @@ class ShellfePartner : public dspile::coupling::StructurePartner {
   std::vector<double> pending_k_;   // interface stiffness of the last set_forces, applied in advance
 };
 
-// Problem.partner as constructor arguments.
-std::vector<ShellfePlate> partner_plates(const Problem &p);
-std::vector<PrescribedMotion> partner_motions(const Problem &p);
+// The input's partner spec as constructor arguments.
+std::vector<ShellfePlate> partner_plates(const PartnerSpec &spec);
+std::vector<PrescribedMotion> partner_motions(const PartnerSpec &spec);
 
 }  // namespace shellfe
 

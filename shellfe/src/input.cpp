@@ -270,64 +270,13 @@ Problem parse_input(const std::string &text, const std::string &origin) {
       }
       if (p.output.every < 1) l.fail("every must be >= 1");
     } else if (cmd == "partner") {
-      const std::string &what = l.str(1, "'plate', 'head', 'reaction' or 'motion'");
-      if (what == "plate") {
-        PartnerSpec::Plate pl;
-        pl.element_set = l.str(2, "element set");
-        try {
-          p.mesh.element_set(pl.element_set);
-        } catch (const Error &e) {
-          l.fail(e.what());
-        }
-        if (l.w.size() != 5 || l.w[3] != "sand_side") l.fail("syntax: partner plate ELEMSET sand_side +1|-1");
-        const std::string &side = l.w[4];
-        if (side == "+1" || side == "1") pl.sand_side = +1;
-        else if (side == "-1") pl.sand_side = -1;
-        else l.fail("sand_side '" + side + "' not allowed (allowed: +1 -1)");
-        p.partner.plates.push_back(pl);
-      } else if (what == "head") {
-        PartnerSpec::Head h;
-        h.set = l.str(2, "node set");
-        try {
-          p.mesh.node_set(h.set);
-          h.dof = dof_from_name(l.str(3, "dof"));
-        } catch (const Error &e) {
-          l.fail(e.what());
-        }
-        if (l.w.size() != 6 || l.w[4] != "velocity") l.fail("syntax: partner head NODESET DOF velocity V");
-        h.velocity = l.num(5, "velocity");
-        if (!std::isfinite(h.velocity)) l.fail("velocity '" + l.w[5] + "' not allowed: must be finite");
-        p.partner.heads.push_back(h);
-      } else if (what == "reaction") {
-        const std::string &set = l.str(2, "node set");
-        try {
-          p.mesh.node_set(set);
-        } catch (const Error &e) {
-          l.fail(e.what());
-        }
-        if (l.w.size() != 3) l.fail("syntax: partner reaction NODESET");
-        p.partner.reactions.push_back(set);
-      } else if (what == "motion") {
-        const std::string &m = l.str(2, "'hold' or 'extrapolate'");
-        if (m != "hold" && m != "extrapolate") l.fail("motion '" + m + "' not allowed (allowed: hold extrapolate)");
-        if (l.w.size() != 3) l.fail("syntax: partner motion hold|extrapolate");
-        p.partner.extrapolated_motion = m == "extrapolate";
-      } else {
-        l.fail("unknown kind '" + what + "' (allowed: plate head reaction motion)");
-      }
+      // partner mode's lines (plates, heads, reactions, motion): read by shellfe/partner/partner_spec.h
+      p.partner_commands.push_back({l.w, l.no, l.where});
     } else {
       l.fail("unknown command (allowed: material plate mesh nodeset elemset fix tie spring force pressure surface_load analysis output partner)");
     }
   }
   if (!have_material) throw Error(origin + ": no 'material' command (E, nu, thickness are required)");
-  // A partner head moves its dof: a prescribed one (added, value 0 until the partner moves it, unless `fix` gave
-  // it), or, if a `spring` holds that dof, the spring's support (an actuator behind a compliant loading frame).
-  for (const PartnerSpec::Head &h : p.partner.heads) {
-    if (p.spring_on(h.set, h.dof)) continue;
-    bool given = false;
-    for (const Prescribed &c : p.prescribed) given = given || (c.set == h.set && c.dof == h.dof);
-    if (!given) p.prescribed.push_back({h.set, h.dof, 0.0});
-  }
   p.validate();
   return p;
 }

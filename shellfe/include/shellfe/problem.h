@@ -2,7 +2,6 @@
 // (shellfe/input.h) or directly in C++ by a partner (the coupling layer, the tests).
 #pragma once
 #include <Eigen/Dense>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -86,26 +85,12 @@ struct OutputSpec {
   int every = 1;
 };
 
-// Partner mode (shellfe -partner, coupled to LIGGGHTS' fix shell/couple): which element sets are plates in
-// contact with sand and on which side, which node sets are moved at a constant velocity, which reactions are sent.
-struct PartnerSpec {
-  struct Plate {
-    std::string element_set;
-    int sand_side = +1;  // +1: the sand is on the side of the element normal u x v, -1: opposite
-  };
-  struct Head {
-    std::string set;
-    int dof = 0;
-    double velocity = 0;  // prescribed value = velocity * t, t = DEM time since the coupling started [s]
-  };
-  std::vector<Plate> plates;
-  std::vector<Head> heads;
-  std::vector<std::string> reactions;  // node sets whose reaction forces are sent with every state
-  // The DEM side's motion between exchanges (fix shell/couple `motion`): false = hold (the face stays where it
-  // was sent), true = extrapolate (it moves on with the sent velocities). The interface springs are anchored
-  // where the DEM face was at the exchange step: the sent state, or the sent state moved on by v dt. Unset: the
-  // input does not state it and the partner takes the DEM side's (sent at the handshake).
-  std::optional<bool> extrapolated_motion;
+// A line of the input file kept for a layer above the FE core: the coupling partner's `partner` lines
+// (shellfe/partner/partner_spec.h reads them). Its words and where it was read, for error messages.
+struct InputCommand {
+  std::vector<std::string> words;
+  int line = 0;
+  std::string origin;
 };
 
 struct Problem {
@@ -119,7 +104,7 @@ struct Problem {
   std::vector<SurfaceLoad> surface_loads;
   Analysis analysis;
   OutputSpec output;
-  PartnerSpec partner;
+  std::vector<InputCommand> partner_commands;  // the input's `partner` lines, in order
 
   // The support spring on (set, dof), or nullptr.
   const SupportSpring *spring_on(const std::string &set, int dof) const;
