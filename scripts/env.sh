@@ -6,5 +6,11 @@ export OMPI_MCA_rmaps_base_oversubscribe=1
 # No binding of ranks to cores: every mpirun binds its rank 0 to core 0, so two jobs at once (ctest -j2, runs side by
 # side) shared one core while the other idled (measured: two 1-rank in.hload runs at 50 % CPU each).
 export OMPI_MCA_hwloc_base_binding_policy=none
+# One thread per process in the BLAS (Debian's default libblas is OpenBLAS' pthread build): MPI ranks already use
+# the cores, and a threaded BLAS splits its sums by the thread count it finds, so the same shellfe solve gave
+# results 1e-13 apart depending on how the process was started (coupling_shellfe_partner_mode: spawned from 1 or 2
+# DEM ranks, MPMD; identical with one thread).
+export OPENBLAS_NUM_THREADS=1
+export OMP_NUM_THREADS=1
 # Debian's python3 has python3-matplotlib (installed by install-deps.sh); a python3 earlier on PATH may not.
 if [[ -x /usr/bin/python3 ]]; then export DSPILE_PYTHON=/usr/bin/python3; else export DSPILE_PYTHON=python3; fi

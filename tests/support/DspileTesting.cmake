@@ -3,7 +3,8 @@
 # mpirun as root needs OMPI_ALLOW_RUN_AS_ROOT(_CONFIRM); more ranks than cores need --oversubscribe.
 # Both are set here so that no test depends on who runs it or on the machine's core count.
 set(DSPILE_MPIEXEC ${MPIEXEC_EXECUTABLE} --oversubscribe)
-set(DSPILE_TEST_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+# One BLAS thread per process (scripts/env.sh says why: a threaded OpenBLAS made the same solve differ at 1e-13).
+set(DSPILE_TEST_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OPENBLAS_NUM_THREADS=1;OMP_NUM_THREADS=1")
 
 # The suite's shape. Every test declares
 #  - PROCESSORS: how many processes it keeps busy at once (MPI ranks, a spawned or MPMD partner, runs side by side),
