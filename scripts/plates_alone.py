@@ -9,6 +9,8 @@ both heads, as in.hload's load). Nonlinear like the coupled run, so the differen
 sand carries. With a loading-frame spring of stiffness K on the head (in.hload's eff_frame: `spring HEAD ux K
 rigid`), head_disp_mm is the actuator's travel as in the coupled run: the head is prescribed at u and the
 actuator behind the spring stands at u + F / K (statics of the series spring; the spring itself is dropped).
+With `head particles` (doc/hload_heads.md: no head driven in the FE, a gauge spring on each head) both heads are
+prescribed in ux and free to turn: the two plates as cantilevers pushed at their heads.
 
 usage: plates_alone.py OUT SHELLFE [steps (30)]
   the final head displacement is the last one of OUT/load_displacement.csv
@@ -36,23 +38,31 @@ def main():
         m = re.match(r'partner head (\S+) ux velocity', l)
         if m:
             head = m.group(1)
-    if head is None:
-        sys.exit(f'{out}/plates.in: no "partner head SET ux velocity V" line: not a coupled in.hload run')
+    # head particles (doc/hload_heads.md): no head is driven in the FE; each head carries a gauge spring in ux.
+    # Without the sand the reference is both heads pushed in X by the coupled run's head displacement, free to turn.
+    gauges = [l.split()[1] for l in src if re.fullmatch(r'spring \S+\.u1 ux \S+', l.strip())]
+    if head is None and not gauges:
+        sys.exit(f'{out}/plates.in: no "partner head SET ux velocity V" line and no head gauge springs: '
+                 'not a coupled in.hload run')
+    pushed = [head] if head is not None else gauges
     keep = []
     k_frame = None
     for l in src:
         w = l.split()
         if not w or w[0] in ('partner', 'pressure', 'elemset', 'output', 'analysis'):
             continue
-        if w[:3] == ['spring', head, 'ux']:
+        if head is not None and w[:3] == ['spring', head, 'ux']:
             k_frame = float(w[3])  # the frame: the head is prescribed below, the spring's stretch added after
             continue
-        if w[0] == 'fix' and w[1] == head:
+        if head is None and w[0] == 'spring' and w[1] in gauges and w[2] == 'ux':
+            continue  # a gauge spring (head particles): the head is prescribed below
+        if w[0] == 'fix' and w[1] in pushed:
             continue  # re-written below with the head displacement
         keep.append(l)
-    head_fix = [l for l in src if l.split()[:2] == ['fix', head]]
-    dofs = ' '.join(' '.join(l.split()[2:]) for l in head_fix)
-    keep.append(f'fix {head} {dofs} ux {d_end!r}'.replace('  ', ' '))
+    for h in pushed:
+        head_fix = [l for l in src if l.split()[:2] == ['fix', h]]
+        dofs = ' '.join(' '.join(l.split()[2:]) for l in head_fix)
+        keep.append(f'fix {h} {dofs} ux {d_end!r}'.replace('  ', ' '))
     keep.append(f'analysis static nonlinear steps {steps}')
     keep.append(f'output {os.path.join(out, "plates_alone")} every 1')
     path = os.path.join(out, 'plates_alone.in')
