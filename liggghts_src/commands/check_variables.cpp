@@ -16,23 +16,17 @@
 #include "comm.h"
 #include "error.h"
 #include "input.h"
-#include "private_access.h"
+#include "liggghts_internals.h"
 #include "variable.h"
 #include "variable_table.h"
 
-namespace dspile {
-// The list of defined variables is private in LIGGGHTS 3.8's Variable (nvar, names, style; style 0 = index in
-// every LAMMPS / LIGGGHTS version: the first entry of variable.cpp's style enum). See private_access.h.
-DSPILE_PRIVATE_MEMBER(VariableCount, LAMMPS_NS::Variable, int, nvar)
-DSPILE_PRIVATE_MEMBER(VariableNames, LAMMPS_NS::Variable, char **, names)
-DSPILE_PRIVATE_MEMBER(VariableStyles, LAMMPS_NS::Variable, int *, style)
-}  // namespace dspile
 
 using namespace LAMMPS_NS;
 namespace vt = dspile::vartable;
 
 namespace {
 
+// style 0 = index in every LAMMPS / LIGGGHTS version (the first entry of variable.cpp's style enum)
 const int kIndexStyle = 0;
 
 // rank 0's string on every rank
@@ -131,9 +125,10 @@ void CheckVariables::command(int narg, char **arg) {
   }
 
   // index variables (e.g. given with -var) that the table does not list: usually a typing error in the name
-  int nvar = variable->*get(dspile::VariableCount{});
-  char **names = variable->*get(dspile::VariableNames{});
-  int *styles = variable->*get(dspile::VariableStyles{});
+  // (the list of defined variables is private in LIGGGHTS 3.8's Variable: liggghts_internals.h)
+  int nvar = dspile::internals::variable_count(*variable);
+  char **names = dspile::internals::variable_names(*variable);
+  int *styles = dspile::internals::variable_styles(*variable);
   for (int i = 0; i < nvar; ++i) {
     if (styles[i] != kIndexStyle || table.find(names[i])) continue;
     std::optional<std::string> value = value_of(variable, names[i]);

@@ -4,12 +4,8 @@
 #include <string>
 
 #include "modify.h"
-#include "private_access.h"
+#include "liggghts_internals.h"
 
-namespace dspile {
-typedef std::map<std::string, LAMMPS_NS::Fix *(*)(LAMMPS_NS::LAMMPS *, int, char **)> TestFixMap;
-DSPILE_PRIVATE_MEMBER(TestModifyFixMap, LAMMPS_NS::Modify, TestFixMap *, fix_map)
-}  // namespace dspile
 
 namespace dspile_test {
 namespace {
@@ -19,6 +15,6 @@ LAMMPS_NS::Fix *make_addtorque(LAMMPS_NS::LAMMPS *lmp, int narg, char **arg) {
 }  // namespace
 
 void register_test_fixes(LAMMPS_NS::LAMMPS *lmp) {
-  (*(lmp->modify->*get(dspile::TestModifyFixMap{})))["test/addtorque"] = &make_addtorque;
+  dspile::internals::fix_styles(*lmp->modify)["test/addtorque"] = &make_addtorque;
 }
 }  // namespace dspile_test
