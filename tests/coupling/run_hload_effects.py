@@ -21,15 +21,8 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
-from dspile_checks import LMP, SHELLFE, SRC, MPIEXEC, arguments, check, csv_columns, read_csv, exit_code, failures, run as run_guarded, vtk_array  # noqa: E402
+from dspile_checks import SHELLFE, SRC, arguments, run_hload, check, csv_columns, read_csv, exit_code, failures, run as run_guarded, vtk_array  # noqa: E402
 
-# What these runs check (coupling, rank count, effects) does not depend on the mesh or the way the specimen is
-# made, so they keep the set-up they were built with: 6 x 20 = 120 elements per sheet pile instead of in.hload's
-# 300 (2.5 times less FE time per exchange), and the wall compression without self-weight (prep_method walls,
-# gravity 0): a few hundred particles fill only part of the 60 x 60 x 160 mm box, so the radius expansion would
-# end in a loose cloud that the walls then compress under gravity, several times slower (measured: 800
-# particles beyond the 600 s guard on a loaded machine). coupling_hload_specimen checks in.hload's own specimen.
-TEST_SETUP = ['-var', 'div_w', '6', '-var', 'div_h', '20', '-var', 'prep_method', 'walls', '-var', 'gravity', '0']
 
 ARGS = arguments(__doc__, ('n', {'nargs': '?', 'default': '800', 'help': 'particles'}),
                  ('d_end', {'nargs': '?', 'default': '0.002', 'help': 'head displacement [m]'}))
@@ -40,15 +33,7 @@ GUARD = 600.0
 
 
 def hload(tag, top, *extra):
-    out = os.path.join(top, tag)
-    os.makedirs(out)
-    cmd = MPIEXEC + ['-np', '1', LMP, '-in', os.path.join(SRC, 'inputs', 'in.hload'), '-log', 'log.lammps',
-                     '-var', 'inputs', os.path.join(SRC, 'inputs'), '-var', 'out', out,
-                     '-var', 'N', N, '-var', 'psd', 'toyoura_psd_x36', '-var', 'd_end', D_END,
-                     '-var', 'n_out', '20', '-var', 'n_vtk', '1', '-var', 'shellfe', SHELLFE] + TEST_SETUP + list(extra)
-    rc, text, seconds = run_guarded(cmd, out, GUARD)
-    print(f'     {tag}: {seconds:.1f} s')
-    return out, rc, text
+    return run_hload(tag, top, N, D_END, *extra, guard=GUARD)
 
 
 def last_vtu(out):

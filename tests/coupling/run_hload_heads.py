@@ -23,25 +23,15 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
-from dspile_checks import LMP, SHELLFE, SRC, MPIEXEC, arguments, check, read_csv, exit_code, run as run_guarded, vtk_array  # noqa: E402
+from dspile_checks import arguments, run_hload, check, read_csv, exit_code, vtk_array  # noqa: E402
 
-# the set-up of the other hload coupling tests (run_hload_effects.py says why)
-TEST_SETUP = ['-var', 'div_w', '6', '-var', 'div_h', '20', '-var', 'prep_method', 'walls', '-var', 'gravity', '0']
 ARGS = arguments(__doc__, ('n', {'nargs': '?', 'default': '800', 'help': 'particles'}),
                  ('d_end', {'nargs': '?', 'default': '0.002', 'help': 'travel of the loading particles [m]'}))
 GUARD = 600.0
 
 
 def hload(tag, top, *extra):
-    out = os.path.join(top, tag)
-    os.makedirs(out)
-    cmd = MPIEXEC + ['-np', '1', LMP, '-in', os.path.join(SRC, 'inputs', 'in.hload'), '-log', 'log.lammps',
-                     '-var', 'inputs', os.path.join(SRC, 'inputs'), '-var', 'out', out,
-                     '-var', 'N', ARGS.n, '-var', 'psd', 'toyoura_psd_x36', '-var', 'd_end', ARGS.d_end,
-                     '-var', 'n_out', '20', '-var', 'n_vtk', '1', '-var', 'shellfe', SHELLFE] + TEST_SETUP + list(extra)
-    rc, text, seconds = run_guarded(cmd, out, GUARD)
-    print(f'     {tag}: {seconds:.1f} s')
-    return out, rc, text
+    return run_hload(tag, top, ARGS.n, ARGS.d_end, *extra, guard=GUARD)
 
 
 def main():

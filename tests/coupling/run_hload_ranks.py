@@ -19,15 +19,8 @@ import tempfile
 from scipy.stats import t as student_t
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
-from dspile_checks import LMP, SHELLFE, SRC, MPIEXEC, arguments, check, read_csv, exit_code, failures, run as run_guarded  # noqa: E402
+from dspile_checks import HLOAD_TEST_SETUP, LMP, SHELLFE, SRC, MPIEXEC, arguments, check, read_csv, exit_code, failures, run as run_guarded  # noqa: E402
 
-# What these runs check (coupling, rank count, effects) does not depend on the mesh or the way the specimen is
-# made, so they keep the set-up they were built with: 6 x 20 = 120 elements per sheet pile instead of in.hload's
-# 300 (2.5 times less FE time per exchange), and the wall compression without self-weight (prep_method walls,
-# gravity 0): a few hundred particles fill only part of the 60 x 60 x 160 mm box, so the radius expansion would
-# end in a loose cloud that the walls then compress under gravity, several times slower (measured: 800
-# particles beyond the 600 s guard on a loaded machine). coupling_hload_specimen checks in.hload's own specimen.
-TEST_SETUP = ['-var', 'div_w', '6', '-var', 'div_h', '20', '-var', 'prep_method', 'walls', '-var', 'gravity', '0']
 
 ARGS = arguments(__doc__, ('n', {'nargs': '?', 'default': '800', 'help': 'particles'}),
                  ('d_end', {'nargs': '?', 'default': '0.002', 'help': 'head displacement [m]'}))
@@ -42,7 +35,7 @@ def run(tag, seed, ranks, top):
     cmd = MPIEXEC + ['-np', str(ranks), LMP, '-in', os.path.join(SRC, 'inputs', 'in.hload'), '-log', 'log.lammps',
                      '-screen', '/dev/null', '-var', 'inputs', os.path.join(SRC, 'inputs'), '-var', 'out', out,
                      '-var', 'N', N, '-var', 'psd', 'toyoura_psd_x36', '-var', 'seed', str(seed),
-                     '-var', 'd_end', D_END, '-var', 'n_out', '20', '-var', 'n_vtk', '1', '-var', 'shellfe', SHELLFE] + TEST_SETUP
+                     '-var', 'd_end', D_END, '-var', 'n_out', '20', '-var', 'n_vtk', '1', '-var', 'shellfe', SHELLFE] + HLOAD_TEST_SETUP
     rc, text, seconds = run_guarded(cmd, out, GUARD)
     print(f'     {tag}: seed {seed}, {ranks} rank(s): {seconds:.1f} s')
     check(f'{tag} ends cleanly', rc == 0, text[-2000:] + open(os.path.join(out, 'log.lammps')).read()[-2000:]

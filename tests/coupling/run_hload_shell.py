@@ -28,15 +28,8 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
-from dspile_checks import LMP, SHELLFE, SRC, MPIEXEC, arguments, check, csv_columns, exit_code, failures, run as run_guarded, vtk_array  # noqa: E402
+from dspile_checks import HLOAD_TEST_SETUP, LMP, SHELLFE, SRC, MPIEXEC, arguments, check, csv_columns, exit_code, failures, run as run_guarded, vtk_array  # noqa: E402
 
-# What these runs check (coupling, rank count, effects) does not depend on the mesh or the way the specimen is
-# made, so they keep the set-up they were built with: 6 x 20 = 120 elements per sheet pile instead of in.hload's
-# 300 (2.5 times less FE time per exchange), and the wall compression without self-weight (prep_method walls,
-# gravity 0): a few hundred particles fill only part of the 60 x 60 x 160 mm box, so the radius expansion would
-# end in a loose cloud that the walls then compress under gravity, several times slower (measured: 800
-# particles beyond the 600 s guard on a loaded machine). coupling_hload_specimen checks in.hload's own specimen.
-TEST_SETUP = ['-var', 'div_w', '6', '-var', 'div_h', '20', '-var', 'prep_method', 'walls', '-var', 'gravity', '0']
 
 ARGS = arguments(__doc__, ('n', {'nargs': '?', 'default': '1000', 'help': 'particles'}),
                  ('d_end', {'nargs': '?', 'type': float, 'default': 0.003, 'help': 'head displacement [m]'}),
@@ -61,7 +54,7 @@ def main():
     cmd = MPIEXEC + ['-np', NP, LMP, '-in', os.path.join(SRC, 'inputs', 'in.hload'), '-log', 'log.lammps',
                      '-var', 'inputs', os.path.join(SRC, 'inputs'), '-var', 'out', out, '-var', 'plates', 'shell',
                      '-var', 'N', N, '-var', 'psd', 'toyoura_psd_x36', '-var', 'd_end', repr(D_END),
-                     '-var', 'n_out', str(ROWS), '-var', 'n_vtk', str(ROWS), '-var', 'shellfe', SHELLFE] + TEST_SETUP
+                     '-var', 'n_out', str(ROWS), '-var', 'n_vtk', str(ROWS), '-var', 'shellfe', SHELLFE] + HLOAD_TEST_SETUP
     rc, text, seconds = run_guarded(cmd, out, GUARD)
     print(f'     run: {seconds:.1f} s, output in {out}')
     check('coupled run ends cleanly', rc == 0, text[-3000:])

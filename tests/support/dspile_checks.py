@@ -132,3 +132,27 @@ def csv_columns(path):
     with open(path, newline='') as f:
         header = next(csv.reader(l for l in f if l.strip() and not l.startswith('#')))
     return header, [[r[k] for k in header] for r in rows]
+
+
+# The set-up of the coupled horizontal loading tests (tests/coupling/run_hload_*.py). What they check (coupling,
+# rank count, effects, head arrangements) does not depend on the mesh or the way the specimen is made, so they keep
+# the set-up they were built with: 6 x 20 = 120 elements per sheet pile instead of in.hload's 300 (2.5 times less
+# FE time per exchange), and the wall compression without self-weight (prep_method walls, gravity 0): a few hundred
+# particles fill only part of the 60 x 60 x 160 mm box, so the radius expansion would end in a loose cloud that the
+# walls then compress under gravity, several times slower (measured: 800 particles beyond the 600 s guard on a
+# loaded machine). coupling_hload_specimen checks in.hload's own specimen.
+HLOAD_TEST_SETUP = ['-var', 'div_w', '6', '-var', 'div_h', '20', '-var', 'prep_method', 'walls', '-var', 'gravity', '0']
+
+
+def run_hload(tag, top, n, d_end, *extra, guard=600.0):
+    """One in.hload run of the coupling tests on 1 DEM rank (HLOAD_TEST_SETUP, Toyoura x36, 20 output rows, one
+    snapshot) into top/tag with the extra -var pairs; returns (output folder, exit code or None, output text)."""
+    out = os.path.join(top, tag)
+    os.makedirs(out)
+    cmd = MPIEXEC + ['-np', '1', need(LMP, 'DSPILE_LMP'), '-in', os.path.join(INPUTS, 'in.hload'),
+                     '-log', 'log.lammps', '-var', 'inputs', INPUTS, '-var', 'out', out,
+                     '-var', 'N', str(n), '-var', 'psd', 'toyoura_psd_x36', '-var', 'd_end', str(d_end),
+                     '-var', 'n_out', '20', '-var', 'n_vtk', '1', '-var', 'shellfe', need(SHELLFE, 'DSPILE_SHELLFE')]
+    rc, text, seconds = run(cmd + HLOAD_TEST_SETUP + list(extra), out, guard)
+    print(f'     {tag}: {seconds:.1f} s')
+    return out, rc, text
