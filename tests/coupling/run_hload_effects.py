@@ -21,7 +21,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
-from dspile_checks import SHELLFE, SRC, arguments, run_hload, check, csv_columns, read_csv, exit_code, failures, run as run_guarded, vtk_array  # noqa: E402
+from dspile_checks import run_log, SHELLFE, SRC, arguments, run_hload, check, csv_columns, read_csv, exit_code, failures, run as run_guarded, vtk_array  # noqa: E402
 
 
 ARGS = arguments(__doc__, ('n', {'nargs': '?', 'default': '800', 'help': 'particles'}),
@@ -100,8 +100,7 @@ def main():
             ('frame_rigid_plates', ['-var', 'eff_frame', '0.01', '-var', 'plates', 'rigid'],
              ['ERROR', 'eff_frame', 'plates shell'])]:
         out, rc, text = hload(tag, top, *extra)
-        log = text + (open(os.path.join(out, 'log.lammps')).read() if os.path.exists(os.path.join(out, 'log.lammps')) else '')
-        err = [l for l in log.splitlines() if 'ERROR' in l]
+        log, err = run_log(out, text)
         check(f'{tag}: stops with an error', rc not in (0, None), f'rc {rc}')
         check(f'{tag}: the error names the variable and what is allowed',
               any(all(w in l for w in words) for l in err), '\n'.join(err[-3:]) or log[-1500:])

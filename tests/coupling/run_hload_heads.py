@@ -23,7 +23,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
-from dspile_checks import arguments, run_hload, check, read_csv, exit_code, vtk_array  # noqa: E402
+from dspile_checks import run_log, arguments, run_hload, check, read_csv, exit_code, vtk_array  # noqa: E402
 
 ARGS = arguments(__doc__, ('n', {'nargs': '?', 'default': '800', 'help': 'particles'}),
                  ('d_end', {'nargs': '?', 'default': '0.002', 'help': 'travel of the loading particles [m]'}))
@@ -82,8 +82,7 @@ def main():
             ('head_z_held', ['-var', 'head', 'particles', '-var', 'head_z', 'held'],
              ['ERROR', 'variable head_z = held', 'allowed: free with head particles'])]:
         out, rc, text = hload(tag, top, *extra)
-        log = text + (open(os.path.join(out, 'log.lammps')).read() if os.path.exists(os.path.join(out, 'log.lammps')) else '')
-        err = [l for l in log.splitlines() if 'ERROR' in l]
+        log, err = run_log(out, text)
         check(f'{tag}: stops with an error', rc not in (0, None), f'rc {rc}')
         check(f'{tag}: the message names the variable and what is allowed', err and all(w in err[0] for w in words),
               str(err[:1]))

@@ -156,3 +156,10 @@ def run_hload(tag, top, n, d_end, *extra, guard=600.0):
     rc, text, seconds = run(cmd + HLOAD_TEST_SETUP + list(extra), out, guard)
     print(f'     {tag}: {seconds:.1f} s')
     return out, rc, text
+
+
+def run_log(out, text):
+    """What a run said: its screen output and, if it wrote one, out/log.lammps; and its lines with ERROR."""
+    path = os.path.join(out, 'log.lammps')
+    log = text + (open(path).read() if os.path.exists(path) else '')
+    return log, [l for l in log.splitlines() if 'ERROR' in l]
