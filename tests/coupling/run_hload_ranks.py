@@ -38,7 +38,7 @@ def run(tag, seed, ranks, top):
                      '-var', 'd_end', D_END, '-var', 'n_out', '20', '-var', 'n_vtk', '1', '-var', 'shellfe', SHELLFE] + HLOAD_TEST_SETUP
     rc, text, seconds = run_guarded(cmd, out, GUARD)
     print(f'     {tag}: seed {seed}, {ranks} rank(s): {seconds:.1f} s')
-    check(f'{tag} ends cleanly', rc == 0, text[-2000:] + open(os.path.join(out, 'log.lammps')).read()[-2000:]
+    check(f'{tag} ends cleanly', rc == 0, text[-2000:] + open(os.path.join(out, 'log.lammps'), errors='replace').read()[-2000:]
           if os.path.exists(os.path.join(out, 'log.lammps')) else text[-2000:])
     if rc != 0:
         return None

@@ -159,7 +159,10 @@ def run_hload(tag, top, n, d_end, *extra, guard=600.0):
 
 
 def run_log(out, text):
-    """What a run said: its screen output and, if it wrote one, out/log.lammps; and its lines with ERROR."""
+    """What a run said: its screen output and, if it wrote one, out/log.lammps; and its lines with ERROR.
+
+    errors='replace': libliggghts 3.8's Error::all, about one time in ten (rand() seeded with time()), adds a
+    "Tip of the day" line printed from a std::string it has already freed, so a log can hold any bytes."""
     path = os.path.join(out, 'log.lammps')
-    log = text + (open(path).read() if os.path.exists(path) else '')
+    log = text + (open(path, errors='replace').read() if os.path.exists(path) else '')
     return log, [l for l in log.splitlines() if 'ERROR' in l]
