@@ -3,7 +3,8 @@
 # section 4 (inputs/in.hload: 10000 particles between two shellfe sheet piles, heads pushed 15 mm) on 2 DEM ranks
 # (shellfe is spawned on one more process) and draws the figures like the paper's Figures 7, 8 and 9.
 # Extra arguments go to lmp, e.g. `scripts/hload.sh -var N 2000 -var psd toyoura_psd_x36` (a quick look).
-# DSPILE_NP: DEM ranks (2); DSPILE_OUT: output folder (out/hload).
+# DSPILE_NP: DEM ranks (2); DSPILE_OUT: output folder (out/hload). `--resume` first: go on from the newest
+# checkpoint of a stopped run in that folder (doc/checkpoints.md).
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 source "$top/scripts/env.sh"
@@ -12,9 +13,20 @@ bash "$top/scripts/build.sh"
 np=${DSPILE_NP:-2}
 out=${DSPILE_OUT:-$top/out/hload}
 mkdir -p "$out"
+# --resume: the loading goes on from the newest complete checkpoint in $out/checkpoint (doc/checkpoints.md); give
+# the same other arguments as the run that was stopped (a different setting is refused, naming it)
+log="$out/log.liggghts"
+resume=()
+if [[ "${1:-}" == "--resume" ]]; then
+  shift
+  step=$("$DSPILE_PYTHON" "$top/scripts/resume_point.py" "$out")
+  resume=(-var resume "$step")
+  log="$out/log.resume_$step.liggghts"
+  echo "resuming the horizontal loading test in $out from the checkpoint of step $step"
+fi
 cd "$top/inputs"
 mpirun -np "$np" "$top/build/lmp" -in in.hload -var out "$out" -var shellfe "$top/build/shellfe/shellfe" \
-  -log "$out/log.liggghts" "$@"
+  -log "$log" "${resume[@]}" "$@"
 "$DSPILE_PYTHON" "$top/scripts/make_pvd.py" "$out/particles.pvd" "$out/particles_" vtp 4.0e-6
 "$DSPILE_PYTHON" "$top/scripts/plates_alone.py" "$out" "$top/build/shellfe/shellfe"
 "$DSPILE_PYTHON" "$top/scripts/plot_hload.py" "$out"

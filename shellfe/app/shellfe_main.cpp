@@ -152,6 +152,16 @@ static int run_partner(const char *path, MPI_Comm local, MPI_Comm inter) {
   shellfe::PartnerSpec spec;
   try {
     p = shellfe::read_input(path);
+    // -shell_output_prefix P replaces the input's `output` prefix: a partner restored from a checkpoint
+    // (inputs/include/hload_resume.in) starts a new series and must not overwrite the first run's files
+    char prefix[PETSC_MAX_PATH_LEN];
+    PetscBool prefix_set = PETSC_FALSE;
+    if (PetscOptionsGetString(NULL, "shell_", "-output_prefix", prefix, sizeof prefix, &prefix_set) != 0)
+      throw shellfe::Error("cannot read the option -shell_output_prefix");
+    if (prefix_set) {
+      if (p.output.prefix.empty()) throw shellfe::Error("-shell_output_prefix given, but the input has no `output` line");
+      p.output.prefix = prefix;
+    }
     spec = shellfe::read_partner_spec(p);
     shellfe::prescribe_heads(p, spec.heads);  // the reaction CSV's columns include the heads, as standalone
     partner.reset(new WritingPartner(p, local));

@@ -49,7 +49,8 @@ def read_vars_table(name):
 
 
 def included_files(path, seen):
-    """the file and every file it includes (include ${inputs}/...; other ${...} in the path: any value)"""
+    """the file and every file it includes (include ${inputs}/...; other ${...} in the path: any value; files
+    the run writes itself, in its output folder, are not part of the inputs)"""
     if path in seen or not os.path.isfile(path):
         return
     seen.append(path)
@@ -57,6 +58,8 @@ def included_files(path, seen):
         m = re.match(r'^\s*include\s+(\S+)', line)
         if not m:
             continue
+        if not m.group(1).startswith('${inputs}'):
+            continue   # a file the run writes itself (in ${out}: couple.in, a checkpoint's .vars)
         p = m.group(1).replace('${inputs}', INPUTS)
         for f in sorted(glob.glob(re.sub(r'\$\{[^}]*\}', '*', p))):
             included_files(f, seen)

@@ -1,0 +1,135 @@
+#!/usr/bin/env python3
+"""Checkpoints of the main job (doc/checkpoints.md): a coupled in.hload run killed with SIGKILL during the loading
+and resumed from its newest checkpoint (scripts/resume_point.py, in.hload -var resume S) against the same run
+uninterrupted.
+
+Runs (1 DEM rank, N particles Toyoura x36, head travel D_END, plates shell, head guided, a checkpoint every CKPT
+loading steps):
+  whole     uninterrupted, checkpoints written (the loading in chunks of CKPT steps);
+  single    uninterrupted, ckpt_every 0 (one run for the whole loading): the reference scale. LIGGGHTS does not
+            continue a run bit for bit across a `run` boundary (it sets up neighbour lists and contacts again; doc/
+            fix_shell_couple.md, Restart), so the chunked and the single run differ by what run boundaries do to
+            this chaotic packing;
+  killed    as `whole`, killed with SIGKILL (the whole process group: lmp and the spawned shellfe) at a random
+            moment after its first checkpoint, then resumed in the same folder.
+Checks:
+  * resume_point.py finds a complete checkpoint and cuts the CSVs there; the resumed run ends cleanly;
+  * load_displacement.csv of the resumed run has exactly the steps of `whole` (no row lost or repeated) and its
+    rows up to the checkpoint are `whole`'s, to all digits;
+  * after the checkpoint the load differs from `whole`'s by less than `single` differs from `whole` (largest
+    difference over the rows): resuming perturbs the run less than the run boundaries themselves do;
+  * the restored partner writes its own plate series (plates_from_S.pvd) and the first series stays;
+  * bad input: a resume with another setting (fric) is refused naming the variable, its value and the
+    checkpoint's; resume_point.py on a folder without checkpoints stops with a message; a resume with plates
+    rigid is refused (the checkpoint is of plates shell; a run with plates rigid or head particles writes none).
+usage: run_hload_resume.py N D_END CKPT   (lmp, shellfe, mpiexec from DSPILE_LMP / DSPILE_SHELLFE / DSPILE_MPIEXEC)
+"""
+import os
+import random
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
+from dspile_checks import (SRC, arguments, check, exit_code, hload_cmd, read_csv, run, run_hload,  # noqa: E402
+                           run_log)
+
+ARGS = arguments(__doc__, ('n', {'type': int}), ('d_end', {'type': float}), ('ckpt', {'type': int}))
+GUARD = 600.0
+RESUME_POINT = os.path.join(SRC, 'scripts', 'resume_point.py')
+
+
+def loads(out):
+    return {int(r['step']): r['load_N'] for r in read_csv(os.path.join(out, 'load_displacement.csv'))}
+
+
+def steps_in_file(out):
+    with open(os.path.join(out, 'load_displacement.csv')) as f:
+        return [int(l.split(',')[0]) for l in f if l[:1].isdigit()]
+
+
+def main():
+    top = tempfile.mkdtemp(prefix='hload_resume_')
+    ck = ['-var', 'ckpt_every', str(ARGS.ckpt)]
+    whole, rc, text = run_hload('whole', top, ARGS.n, ARGS.d_end, *ck, guard=GUARD)
+    if not check('uninterrupted run with checkpoints ends cleanly', rc == 0, text[-2000:]):
+        return exit_code()
+    single, rc, text = run_hload('single', top, ARGS.n, ARGS.d_end, '-var', 'ckpt_every', '0', guard=GUARD)
+    if not check('uninterrupted run without checkpoints ends cleanly', rc == 0, text[-2000:]):
+        return exit_code()
+    lw, ls_ = loads(whole), loads(single)
+    n_ck = len([f for f in os.listdir(os.path.join(whole, 'checkpoint')) if f.endswith('.restart')])
+    check('the uninterrupted run keeps its two newest checkpoints', n_ck == 2, os.listdir(os.path.join(whole, 'checkpoint')))
+
+    # the killed run: SIGKILL to the process group at a random moment after the first checkpoint is complete
+    killed = os.path.join(top, 'killed')
+    os.makedirs(killed)
+    rnd = random.Random()
+    delay = rnd.uniform(0.0, 3.0)
+    p = subprocess.Popen(hload_cmd(killed, ARGS.n, ARGS.d_end, *ck), cwd=killed, stdout=subprocess.DEVNULL,
+                         stderr=subprocess.DEVNULL, start_new_session=True)
+    t0, first = time.time(), None
+    while p.poll() is None and time.time() - t0 < GUARD:
+        cks = [f for f in os.listdir(os.path.join(killed, 'checkpoint'))] if os.path.isdir(
+            os.path.join(killed, 'checkpoint')) else []
+        if first is None and any(f.endswith('.restart') for f in cks):
+            first = time.time()
+        if first is not None and time.time() - first >= delay:
+            os.killpg(p.pid, signal.SIGKILL)
+            break
+        time.sleep(0.05)
+    p.wait()
+    done = 'horizontal loading done' in open(os.path.join(killed, 'log.lammps'), errors='replace').read()
+    print(f'     killed {delay:.2f} s after the first checkpoint (rc {p.returncode})')
+    if not check('the run was killed during the loading', p.returncode != 0 and not done, f'rc {p.returncode}'):
+        return exit_code()
+    r = subprocess.run([sys.executable, RESUME_POINT, killed], capture_output=True, text=True)
+    if not check('resume_point.py finds the newest complete checkpoint', r.returncode == 0, r.stderr):
+        return exit_code()
+    step = int(r.stdout.split()[-1])
+    print(f'     resuming from step {step}')
+    rc, text, secs = run(hload_cmd(killed, ARGS.n, ARGS.d_end, *ck, '-var', 'resume', str(step)), killed, GUARD)
+    print(f'     resumed run: {secs:.1f} s')
+    if not check('the resumed run ends cleanly', rc == 0, text[-2500:]):
+        return exit_code()
+    lk = loads(killed)
+    check('no row lost or repeated: the resumed file has the uninterrupted run\'s steps',
+          steps_in_file(killed) == steps_in_file(whole), f'{steps_in_file(killed)} vs {steps_in_file(whole)}')
+    before = [s for s in lw if s <= step]
+    check('rows up to the checkpoint are the uninterrupted run\'s, to all digits',
+          all(lk.get(s) == lw[s] for s in before), '')
+    after = [s for s in lw if s > step]
+    d_resume = max(abs(lk.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
+    d_boundary = max(abs(ls_[s] - lw[s]) for s in lw if s in ls_)
+    print(f'     largest load difference after step {step}: resumed - uninterrupted {d_resume:.4g} N; '
+          f'single run - chunked run {d_boundary:.4g} N (load at the end {lw[max(lw)]:.4g} N)')
+    check('after the checkpoint the resumed load is closer to the uninterrupted one than the run boundaries move it',
+          d_resume <= d_boundary, f'{d_resume} > {d_boundary}')
+    check('the restored partner writes its own plate series, the first one stays',
+          os.path.exists(os.path.join(killed, f'plates_from_{step}.pvd')) and
+          os.path.exists(os.path.join(killed, 'plates.pvd')), os.listdir(killed))
+
+    # bad input
+    rc, text, _ = run(hload_cmd(killed, ARGS.n, ARGS.d_end, *ck, '-var', 'resume', str(step), '-var', 'fric', '0.5'),
+                      killed, GUARD)
+    log, err = run_log(killed, text)
+    check('a resume with another setting stops with an error', rc not in (0, None), f'rc {rc}')
+    check('the error names the variable, its value and the checkpoint\'s',
+          any('variable fric = 0.5' in l and '0.65' in l for l in err), '\n'.join(err[-3:]) or log[-1500:])
+    empty = os.path.join(top, 'empty')
+    os.makedirs(empty)
+    r = subprocess.run([sys.executable, RESUME_POINT, empty], capture_output=True, text=True)
+    check('resume_point.py without a checkpoint stops with a message', r.returncode == 2 and 'no complete checkpoint'
+          in r.stderr, r.stderr)
+    rc, text, _ = run(hload_cmd(killed, ARGS.n, ARGS.d_end, *ck, '-var', 'resume', str(step), '-var', 'plates',
+                                'rigid'), killed, GUARD)
+    log, err = run_log(killed, text)
+    check('a resume with plates rigid is refused (the checkpoint is of plates shell)', rc not in (0, None) and
+          any('variable plates = rigid' in l and 'allowed: shell' in l for l in err), '\n'.join(err[-3:]) or log[-1500:])
+    return exit_code()
+
+
+if __name__ == '__main__':
+    sys.exit(main())
