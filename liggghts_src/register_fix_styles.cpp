@@ -5,6 +5,7 @@
 #include "liggghts_internals.h"
 #include "register_styles.h"
 #include "compute_measure_sphere.h"
+#include "fix_checkpoint.h"
 #include "fix_damping_local.h"
 #include "fix_servo_periodic.h"
 
@@ -24,6 +25,7 @@ namespace dspile {
 void register_fix_and_compute_styles(LAMMPS_NS::LAMMPS *lmp) {
   auto &fixes = internals::fix_styles(*lmp->modify);
   auto &computes = internals::compute_styles(*lmp->modify);
+  fixes["checkpoint"] = &make_fix<LAMMPS_NS::FixCheckpoint>;
   fixes["damping/local"] = &make_fix<LAMMPS_NS::FixDampingLocal>;
   fixes["servo/periodic"] = &make_fix<LAMMPS_NS::FixServoPeriodic>;
   computes["measure/sphere"] = &make_compute<LAMMPS_NS::ComputeMeasureSphere>;

@@ -4,8 +4,9 @@ resumed run (in.hload -var resume S, doc/checkpoints.md) continues them without 
 
 usage: resume_point.py OUT       prints S, the step of the newest complete checkpoint in OUT/checkpoint
 
-A checkpoint is complete when OUT/checkpoint/hload_S.restart exists (include/hload_checkpoint.in renames it last,
-after hload_S.vars and hload_S.settings). load_displacement.csv, centre_stress.csv and specimen_stress.csv keep
+A checkpoint is complete when OUT/checkpoint/hload_S.restart exists (fix checkpoint renames it when it is whole)
+and the loading stage's loading.vars and loading.settings do (include/hload_checkpoint.in writes them first).
+load_displacement.csv, centre_stress.csv and specimen_stress.csv keep
 their title and the rows of steps <= S; the newline after the last kept row goes, because the resumed run's
 `fix print ... append ... title ""` begins with one. Exit status 2 (and a message naming the folder) if there
 is no complete checkpoint.
@@ -23,8 +24,7 @@ def newest_checkpoint(out):
     steps = []
     for f in glob.glob(os.path.join(out, 'checkpoint', 'hload_*.restart')):
         m = re.fullmatch(r'hload_(\d+)\.restart', os.path.basename(f))
-        if m and all(os.path.exists(os.path.join(out, 'checkpoint', f'hload_{m.group(1)}.{e}'))
-                     for e in ('vars', 'settings')):
+        if m and all(os.path.exists(os.path.join(out, 'checkpoint', f'loading.{e}')) for e in ('vars', 'settings')):
             steps.append(int(m.group(1)))
     return max(steps) if steps else None
 
@@ -54,7 +54,7 @@ def main():
     step = newest_checkpoint(a.out)
     if step is None:
         print(f'ERROR: resume_point.py: no complete checkpoint in {os.path.join(a.out, "checkpoint")} '
-              '(hload_S.restart with hload_S.vars and hload_S.settings); allowed: the output folder of a run '
+              '(hload_S.restart with loading.vars and loading.settings); allowed: the output folder of a run '
               'that wrote checkpoints (in.hload ckpt_every > 0, plates shell, head guided)', file=sys.stderr)
         return 2
     for name in CSV_FILES:

@@ -3,21 +3,21 @@
 and resumed from its newest checkpoint (scripts/resume_point.py, in.hload -var resume S) against the same run
 uninterrupted.
 
-Runs (1 DEM rank, N particles Toyoura x36, head travel D_END, plates shell, head guided, a checkpoint every CKPT
-loading steps):
-  whole     uninterrupted, checkpoints written (the loading in chunks of CKPT steps);
-  single    uninterrupted, ckpt_every 0 (one run for the whole loading): the reference scale. LIGGGHTS does not
-            continue a run bit for bit across a `run` boundary (it sets up neighbour lists and contacts again; doc/
-            fix_shell_couple.md, Restart), so the chunked and the single run differ by what run boundaries do to
-            this chaotic packing;
+Runs (1 DEM rank, N particles Toyoura x36, head travel D_END, plates shell, head guided):
+  whole     uninterrupted, a checkpoint every CKPT steps (fix checkpoint, during the run);
+  single    uninterrupted, ckpt_every 0: no checkpoint;
   killed    as `whole`, killed with SIGKILL (the whole process group: lmp and the spawned shellfe) at a random
-            moment after its first checkpoint, then resumed in the same folder.
+            moment after its first checkpoint, then resumed in the same folder from its newest checkpoint, step S;
+  split     as `single`, with the loading as two runs split at S (load_split): what LIGGGHTS itself does at a run
+            boundary, which a resumed run cannot avoid (read_restart, then a new run: neighbour lists, contacts
+            and the fixes are set up again; doc/fix_shell_couple.md, Restart). It is the reference scale.
 Checks:
+  * checkpoints do not change the run: `whole` = `single` to all digits (load_displacement.csv);
   * resume_point.py finds a complete checkpoint and cuts the CSVs there; the resumed run ends cleanly;
   * load_displacement.csv of the resumed run has exactly the steps of `whole` (no row lost or repeated) and its
     rows up to the checkpoint are `whole`'s, to all digits;
-  * after the checkpoint the load differs from `whole`'s by less than `single` differs from `whole` (largest
-    difference over the rows): resuming perturbs the run less than the run boundaries themselves do;
+  * after S the load differs from `whole`'s by no more than `split`'s does (largest difference over the rows):
+    resuming perturbs the run no more than a run boundary in the same process does;
   * the restored partner writes its own plate series (plates_from_S.pvd) and the first series stays;
   * bad input: a resume with another setting (fric) is refused naming the variable, its value and the
     checkpoint's; resume_point.py on a folder without checkpoints stops with a message; a resume with plates
@@ -60,6 +60,8 @@ def main():
     if not check('uninterrupted run without checkpoints ends cleanly', rc == 0, text[-2000:]):
         return exit_code()
     lw, ls_ = loads(whole), loads(single)
+    check('checkpoints do not change the run: with and without them the same loads, to all digits', lw == ls_,
+          f'{len(lw)} vs {len(ls_)} rows')
     n_ck = len([f for f in os.listdir(os.path.join(whole, 'checkpoint')) if f.endswith('.restart')])
     check('the uninterrupted run keeps its two newest checkpoints', n_ck == 2, os.listdir(os.path.join(whole, 'checkpoint')))
 
@@ -67,7 +69,7 @@ def main():
     killed = os.path.join(top, 'killed')
     os.makedirs(killed)
     rnd = random.Random()
-    delay = rnd.uniform(0.0, 3.0)
+    delay = rnd.uniform(0.0, 1.0)
     p = subprocess.Popen(hload_cmd(killed, ARGS.n, ARGS.d_end, *ck), cwd=killed, stdout=subprocess.DEVNULL,
                          stderr=subprocess.DEVNULL, start_new_session=True)
     t0, first = time.time(), None
@@ -100,12 +102,19 @@ def main():
     before = [s for s in lw if s <= step]
     check('rows up to the checkpoint are the uninterrupted run\'s, to all digits',
           all(lk.get(s) == lw[s] for s in before), '')
+    ls0 = int(float(next(l.split()[3] for l in open(os.path.join(killed, 'checkpoint', 'loading.vars'))
+                         if l.startswith('variable ls0 '))))
+    split, rc, text = run_hload('split', top, ARGS.n, ARGS.d_end, '-var', 'ckpt_every', '0', '-var', 'load_split',
+                                str(step - ls0), guard=GUARD)
+    if not check('the run split at the checkpoint step ends cleanly', rc == 0, text[-2000:]):
+        return exit_code()
+    lsp = loads(split)
     after = [s for s in lw if s > step]
     d_resume = max(abs(lk.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
-    d_boundary = max(abs(ls_[s] - lw[s]) for s in lw if s in ls_)
+    d_boundary = max(abs(lsp.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
     print(f'     largest load difference after step {step}: resumed - uninterrupted {d_resume:.4g} N; '
-          f'single run - chunked run {d_boundary:.4g} N (load at the end {lw[max(lw)]:.4g} N)')
-    check('after the checkpoint the resumed load is closer to the uninterrupted one than the run boundaries move it',
+          f'split at {step} - uninterrupted {d_boundary:.4g} N (load at the end {lw[max(lw)]:.4g} N)')
+    check('after the checkpoint the resumed load is no farther from the uninterrupted one than a run boundary moves it',
           d_resume <= d_boundary, f'{d_resume} > {d_boundary}')
     check('the restored partner writes its own plate series, the first one stays',
           os.path.exists(os.path.join(killed, f'plates_from_{step}.pvd')) and

@@ -1,0 +1,110 @@
+// fix checkpoint (fix_checkpoint.h, doc/fix_checkpoint.md): restart files during a run, renamed when complete.
+#include "fix_checkpoint.h"
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <regex>
+#include <string>
+#include <system_error>
+#include <utility>
+#include <vector>
+
+#include "comm.h"
+#include "error.h"
+#include "update.h"
+#include "write_restart.h"
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+namespace {
+
+const char *kSyntax = "fix ID group checkpoint N PREFIX [keep K]";
+
+bool parse_positive_int(const char *s, int &v) {
+  char *end = nullptr;
+  errno = 0;
+  const long x = std::strtol(s, &end, 10);
+  if (end == s || *end != '\0' || errno == ERANGE || x < 1 || x > 2147483647L) return false;
+  v = static_cast<int>(x);
+  return true;
+}
+
+}  // namespace
+
+FixCheckpoint::FixCheckpoint(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg), keep_(2) {
+  if (narg < 5)
+    error->all(FLERR, (std::string("Illegal fix checkpoint command: N and PREFIX needed (syntax: ") + kSyntax + ")")
+                          .c_str());
+  if (!parse_positive_int(arg[3], nevery))
+    error->all(FLERR, (std::string("Illegal fix checkpoint command: N = ") + arg[3] +
+                       " (allowed: an integer N >= 1, the steps between two checkpoints)").c_str());
+  prefix_ = arg[4];
+  if (prefix_.empty()) error->all(FLERR, "Illegal fix checkpoint command: PREFIX is empty");
+  const std::filesystem::path dir = std::filesystem::path(prefix_).parent_path();
+  if (!dir.empty() && !std::filesystem::is_directory(dir))
+    error->all(FLERR, ("Illegal fix checkpoint command: PREFIX = " + prefix_ + " (allowed: a prefix in an existing " +
+                       "folder; " + dir.string() + " is not one)").c_str());
+  for (int iarg = 5; iarg < narg; iarg += 2) {
+    if (std::strcmp(arg[iarg], "keep") != 0)
+      error->all(FLERR, (std::string("Illegal fix checkpoint command: keyword '") + arg[iarg] +
+                         "' (allowed: keep K; syntax: " + kSyntax + ")").c_str());
+    if (iarg + 1 >= narg || !parse_positive_int(arg[iarg + 1], keep_))
+      error->all(FLERR, (std::string("Illegal fix checkpoint command: keep = ") + (iarg + 1 < narg ? arg[iarg + 1] : "") +
+                         " (allowed: an integer K >= 1, the checkpoints kept)").c_str());
+  }
+}
+
+int FixCheckpoint::setmask() { return END_OF_STEP; }
+
+void FixCheckpoint::end_of_step() {
+  const double t0 = MPI_Wtime();
+  const std::string file = prefix_ + "_" + std::to_string(static_cast<long long>(update->ntimestep)) + ".restart";
+  std::string tmp = file + ".tmp";
+  // LIGGGHTS' writer, as its `restart N` output does it during a run (every rank takes part; rank 0 writes)
+  {
+    WriteRestart writer(lmp);
+    std::vector<char> name(tmp.begin(), tmp.end());
+    name.push_back('\0');
+    writer.write(name.data());
+  }
+  int ok = 1;
+  std::string why;
+  if (comm->me == 0) {
+    std::error_code ec;
+    std::filesystem::rename(tmp, file, ec);
+    if (ec) ok = 0, why = ec.message();
+  }
+  MPI_Bcast(&ok, 1, MPI_INT, 0, world);
+  if (!ok) error->one(FLERR, ("fix checkpoint: cannot rename " + tmp + " to " + file + ": " + why).c_str());
+  if (comm->me == 0) {
+    drop_old_checkpoints();
+    char msg[512];
+    std::snprintf(msg, sizeof msg, "checkpoint: step %lld written to %s (%.2f s)\n",
+                  static_cast<long long>(update->ntimestep), file.c_str(), MPI_Wtime() - t0);
+    if (screen) std::fputs(msg, screen), std::fflush(screen);
+    if (logfile) std::fputs(msg, logfile), std::fflush(logfile);
+  }
+}
+
+void FixCheckpoint::drop_old_checkpoints() const {
+  const std::filesystem::path p(prefix_);
+  const std::filesystem::path dir = p.parent_path().empty() ? std::filesystem::path(".") : p.parent_path();
+  const std::regex name(std::regex_replace(p.filename().string(), std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)") +
+                        R"(_(\d+)\.restart)");
+  std::vector<std::pair<long long, std::filesystem::path>> found;
+  std::error_code ec;
+  for (const auto &entry : std::filesystem::directory_iterator(dir, ec)) {
+    std::smatch m;
+    const std::string f = entry.path().filename().string();
+    if (std::regex_match(f, m, name)) found.emplace_back(std::stoll(m[1].str()), entry.path());
+  }
+  std::sort(found.begin(), found.end());
+  for (size_t i = 0; i + static_cast<size_t>(keep_) < found.size(); ++i) std::filesystem::remove(found[i].second, ec);
+}
