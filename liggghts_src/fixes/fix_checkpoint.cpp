@@ -82,7 +82,7 @@ void FixCheckpoint::end_of_step() {
     if (ec) ok = 0, why = ec.message();
   }
   MPI_Bcast(&ok, 1, MPI_INT, 0, world);
-  if (!ok) error->one(FLERR, ("fix checkpoint: cannot rename " + tmp + " to " + file + ": " + why).c_str());
+  if (!ok) error->all(FLERR, ("fix checkpoint: cannot rename " + tmp + " to " + file + ": " + why).c_str());
   if (comm->me == 0) {
     drop_old_checkpoints();
     char msg[512];

@@ -3,6 +3,8 @@
 // meshes. The pieces it calls each have their own file (shell_couple_*.h, shell_mesh_*.h).
 #include "fix_shell_couple.h"
 
+#include <cstdio>
+
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
@@ -65,8 +67,14 @@ const cpl::ShellMesh &FixShellCouple::fe_mesh() const { return partner_->client(
 void FixShellCouple::fail(const std::string &msg, bool local) {
   if (partner_) partner_->client().abort("DEM side: " + msg);
   std::string full = msg.compare(0, 10, "Fix shell/") == 0 ? msg : "Fix shell/couple: " + msg;
-  if (local)
+  if (local) {
+    // error->one writes the message to the screen only and ends with MPI_Abort, which does not flush stdio:
+    // without this the log lost its last lines (thermo rows) and never had the reason; fix print and dumps
+    // flush their own files
+    if (logfile) std::fprintf(logfile, "ERROR on proc %d: %s\n", comm->me, full.c_str());
+    std::fflush(nullptr);
     error->one(FLERR, full.c_str());
+  }
   else
     error->all(FLERR, full.c_str());
   std::exit(1);  // not reached: error->one/all end the run

@@ -203,9 +203,26 @@ def case_errors(d):
     c = os.path.join(d, 'hang')
     os.makedirs(c)
     inp = write_input(c, 'in.case', spawn_partner(PLATE + ' --hang-at-step 20'), timeout=2)
+    # outputs up to step 10: a timeout ends the run through error->one and MPI_Abort, which does not flush
+    # stdio buffers; the fix flushes every stream first, so what was written before the failure is kept
+    outputs = ('dump dmp all custom 10 particles.dump id x y z\n'
+               'variable st equal step\nfix prt all print 10 "STEP ${st}" file cpl.txt screen no\n')
+    text = open(inp).read().replace('thermo 250\n', 'thermo 10\n' + outputs)
+    open(inp, 'w').write(text)
     rc, out, t = expect_error('partner_hangs', c, spawn_cmd(c, inp),
                               ['coupling timeout', 'at step 20', 'after 2 s', 'node positions and velocities'])
     check('partner_hangs waited the timeout', t >= 2.0, f'{t:.2f} s')
+    logfile = os.path.join(c, 'log.liggghts')   # LIGGGHTS' default log name
+    log = open(logfile, errors='replace').read() if os.path.exists(logfile) else ''
+    rows = [l.split()[0] for l in thermo_lines(log)]
+    check('partner_hangs: the log keeps the thermo rows of steps 0 and 10 and the timeout ERROR',
+          rows[:2] == ['0', '10'] and 'coupling timeout' in log, f'rows {rows}; files {sorted(os.listdir(c))}; log ends: {log[-600:]}')
+    dump = open(os.path.join(c, 'particles.dump')).read().splitlines()
+    frames = [int(dump[i + 1]) for i, l in enumerate(dump) if l.startswith('ITEM: TIMESTEP')]
+    check('partner_hangs: dump keeps frames 0 and 10', frames == [0, 10], f'frames {frames}')
+    prt = open(os.path.join(c, 'cpl.txt')).read().splitlines()
+    check('partner_hangs: fix print file keeps step 10', [l for l in prt if l.startswith('STEP')] == ['STEP 10'],
+          str(prt))
 
     c = os.path.join(d, 'dies')
     os.makedirs(c)

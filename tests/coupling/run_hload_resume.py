@@ -10,7 +10,10 @@ Runs (1 DEM rank, N particles Toyoura x36, head travel D_END, plates shell, head
             moment after its first checkpoint, then resumed in the same folder from its newest checkpoint, step S;
   split     as `single`, with the loading as two runs split at S (load_split): what LIGGGHTS itself does at a run
             boundary, which a resumed run cannot avoid (read_restart, then a new run: neighbour lists, contacts
-            and the fixes are set up again; doc/fix_shell_couple.md, Restart). It is the reference scale.
+            and the fixes are set up again; doc/fix_shell_couple.md, Restart). It is the reference scale;
+  ranks2    as `single` on 2 DEM ranks: the scale of the rank count (another summation order, DEM's chaos);
+  on2ranks  the killed run's folder (copied before its resume) resumed on 2 DEM ranks: a restart on another rank
+            count.
 Checks:
   * checkpoints do not change the run: `whole` = `single` to all digits (load_displacement.csv);
   * resume_point.py finds a complete checkpoint and cuts the CSVs there; the resumed run ends cleanly;
@@ -18,6 +21,8 @@ Checks:
     rows up to the checkpoint are `whole`'s, to all digits;
   * after S the load differs from `whole`'s by no more than `split`'s does (largest difference over the rows):
     resuming perturbs the run no more than a run boundary in the same process does;
+  * resumed on 2 ranks: ends cleanly with the same rows, and after S its load is no farther from `whole` than the
+    run boundary and the rank count together move it (the sum of the two largest differences);
   * the restored partner writes its own plate series (plates_from_S.pvd) and the first series stays;
   * bad input: a resume with another setting (fric) is refused naming the variable, its value and the
     checkpoint's; resume_point.py on a folder without checkpoints stops with a message; a resume with plates
@@ -26,6 +31,7 @@ usage: run_hload_resume.py N D_END CKPT   (lmp, shellfe, mpiexec from DSPILE_LMP
 """
 import os
 import random
+import shutil
 import signal
 import subprocess
 import sys
@@ -87,6 +93,8 @@ def main():
     print(f'     killed {delay:.2f} s after the first checkpoint (rc {p.returncode})')
     if not check('the run was killed during the loading', p.returncode != 0 and not done, f'rc {p.returncode}'):
         return exit_code()
+    on2 = os.path.join(top, 'on2ranks')
+    shutil.copytree(killed, on2)
     r = subprocess.run([sys.executable, RESUME_POINT, killed], capture_output=True, text=True)
     if not check('resume_point.py finds the newest complete checkpoint', r.returncode == 0, r.stderr):
         return exit_code()
@@ -116,6 +124,23 @@ def main():
           f'split at {step} - uninterrupted {d_boundary:.4g} N (load at the end {lw[max(lw)]:.4g} N)')
     check('after the checkpoint the resumed load is no farther from the uninterrupted one than a run boundary moves it',
           d_resume <= d_boundary, f'{d_resume} > {d_boundary}')
+
+    # a restart on another rank count: the same checkpoint resumed on 2 DEM ranks
+    ranks2, rc, text = run_hload('ranks2', top, ARGS.n, ARGS.d_end, '-var', 'ckpt_every', '0', guard=GUARD, np=2)
+    ok2 = check('the uninterrupted run on 2 ranks ends cleanly', rc == 0, text[-2000:])
+    subprocess.run([sys.executable, RESUME_POINT, on2], capture_output=True, text=True)
+    rc, text, secs = run(hload_cmd(on2, ARGS.n, ARGS.d_end, *ck, '-var', 'resume', str(step), np=2), on2, GUARD)
+    print(f'     resumed on 2 ranks: {secs:.1f} s')
+    if ok2 and check('the checkpoint of a 1-rank run resumes on 2 ranks', rc == 0, text[-2500:]):
+        l2, lr2 = loads(on2), loads(ranks2)
+        check('resumed on 2 ranks: the uninterrupted run\'s steps, none lost or repeated',
+              steps_in_file(on2) == steps_in_file(whole), f'{steps_in_file(on2)}')
+        d_on2 = max(abs(l2.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
+        d_ranks = max(abs(lr2.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
+        print(f'     after step {step}: resumed on 2 ranks - uninterrupted {d_on2:.4g} N; 2 ranks - 1 rank, '
+              f'uninterrupted: {d_ranks:.4g} N; run boundary {d_boundary:.4g} N')
+        check('resumed on 2 ranks: no farther from the uninterrupted run than a run boundary and the rank count',
+              d_on2 <= d_boundary + d_ranks, f'{d_on2} > {d_boundary} + {d_ranks}')
     check('the restored partner writes its own plate series, the first one stays',
           os.path.exists(os.path.join(killed, f'plates_from_{step}.pvd')) and
           os.path.exists(os.path.join(killed, 'plates.pvd')), os.listdir(killed))
