@@ -25,7 +25,7 @@ using namespace FixConst;
 
 namespace {
 
-const char *kSyntax = "fix ID group checkpoint N PREFIX [keep K]";
+const char *kSyntax = "fix ID group checkpoint N PREFIX [keep K] [first yes|no]";
 
 bool parse_positive_int(const char *s, int &v) {
   char *end = nullptr;
@@ -38,7 +38,7 @@ bool parse_positive_int(const char *s, int &v) {
 
 }  // namespace
 
-FixCheckpoint::FixCheckpoint(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg), keep_(2) {
+FixCheckpoint::FixCheckpoint(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg), keep_(2), first_(false) {
   if (narg < 5)
     error->all(FLERR, (std::string("Illegal fix checkpoint command: N and PREFIX needed (syntax: ") + kSyntax + ")")
                           .c_str());
@@ -52,9 +52,16 @@ FixCheckpoint::FixCheckpoint(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg,
     error->all(FLERR, ("Illegal fix checkpoint command: PREFIX = " + prefix_ + " (allowed: a prefix in an existing " +
                        "folder; " + dir.string() + " is not one)").c_str());
   for (int iarg = 5; iarg < narg; iarg += 2) {
+    if (std::strcmp(arg[iarg], "first") == 0) {
+      const std::string v = iarg + 1 < narg ? arg[iarg + 1] : "";
+      if (v != "yes" && v != "no")
+        error->all(FLERR, ("Illegal fix checkpoint command: first = " + v + " (allowed: yes or no)").c_str());
+      first_ = v == "yes";
+      continue;
+    }
     if (std::strcmp(arg[iarg], "keep") != 0)
       error->all(FLERR, (std::string("Illegal fix checkpoint command: keyword '") + arg[iarg] +
-                         "' (allowed: keep K; syntax: " + kSyntax + ")").c_str());
+                         "' (allowed: keep K, first yes|no; syntax: " + kSyntax + ")").c_str());
     if (iarg + 1 >= narg || !parse_positive_int(arg[iarg + 1], keep_))
       error->all(FLERR, (std::string("Illegal fix checkpoint command: keep = ") + (iarg + 1 < narg ? arg[iarg + 1] : "") +
                          " (allowed: an integer K >= 1, the checkpoints kept)").c_str());
@@ -63,7 +70,15 @@ FixCheckpoint::FixCheckpoint(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg,
 
 int FixCheckpoint::setmask() { return END_OF_STEP; }
 
-void FixCheckpoint::end_of_step() {
+// first yes: the state the run starts from, after its set-up has computed the forces (a run killed before its
+// first multiple of N resumes from here instead of starting over)
+void FixCheckpoint::setup(int) {
+  if (first_) write_checkpoint();
+}
+
+void FixCheckpoint::end_of_step() { write_checkpoint(); }
+
+void FixCheckpoint::write_checkpoint() {
   const double t0 = MPI_Wtime();
   const std::string file = prefix_ + "_" + std::to_string(static_cast<long long>(update->ntimestep)) + ".restart";
   std::string tmp = file + ".tmp";

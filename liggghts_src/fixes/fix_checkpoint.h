@@ -1,7 +1,8 @@
 /* ----------------------------------------------------------------------
    dspile - fix checkpoint
 
-   Writes LIGGGHTS restart files during a run, every N steps, so that a killed run can be resumed
+   Writes LIGGGHTS restart files during a run, every N steps (and with `first yes` at the run's start), so that
+   a killed run can be resumed
    (read_restart): PREFIX_<step>.restart, written as PREFIX_<step>.restart.tmp and renamed when complete, so
    that a file with the final name is always whole; the `keep` newest are kept, older ones are deleted.
    Unlike `write_restart` between two runs, it does not end the run: LIGGGHTS' run set-up (new neighbour lists,
@@ -29,14 +30,18 @@ class FixCheckpoint : public Fix {
  public:
   FixCheckpoint(class LAMMPS *, int, char **);
   int setmask();
+  void setup(int);
   void end_of_step();
 
  private:
+  // PREFIX_<step>.restart for the current step (every rank takes part)
+  void write_checkpoint();
   // the checkpoint files of this prefix on disk, by step, without the `keep` newest: deleted after a write
   void drop_old_checkpoints() const;
 
   std::string prefix_;  // files PREFIX_<step>.restart
   int keep_;            // checkpoints kept (>= 1)
+  bool first_;          // also write one at the run's set-up (its first step), before the first multiple of N
 };
 
 }  // namespace LAMMPS_NS

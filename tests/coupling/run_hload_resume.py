@@ -7,7 +7,8 @@ Runs (1 DEM rank, N particles Toyoura x36, head travel D_END, plates shell, head
   whole     uninterrupted, a checkpoint every CKPT steps (fix checkpoint, during the run);
   single    uninterrupted, ckpt_every 0: no checkpoint;
   killed    as `whole`, killed with SIGKILL (the whole process group: lmp and the spawned shellfe) at a random
-            moment after its first checkpoint, then resumed in the same folder from its newest checkpoint, step S;
+            moment after its first checkpoint inside the loading (the one at the loading's first step is not
+            counted), then resumed in the same folder from its newest checkpoint, step S;
   split     as `single`, with the loading as two runs split at S (load_split): what LIGGGHTS itself does at a run
             boundary, which a resumed run cannot avoid (read_restart, then a new run: neighbour lists, contacts
             and the fixes are set up again; doc/fix_shell_couple.md, Restart). It is the reference scale;
@@ -82,7 +83,8 @@ def main():
     while p.poll() is None and time.time() - t0 < GUARD:
         cks = [f for f in os.listdir(os.path.join(killed, 'checkpoint'))] if os.path.isdir(
             os.path.join(killed, 'checkpoint')) else []
-        if first is None and any(f.endswith('.restart') for f in cks):
+        # (the first checkpoint is the loading's first step: wait for the next one, so that S is inside the loading)
+        if first is None and len([f for f in cks if f.endswith('.restart')]) >= 2:
             first = time.time()
         if first is not None and time.time() - first >= delay:
             os.killpg(p.pid, signal.SIGKILL)
@@ -90,7 +92,7 @@ def main():
         time.sleep(0.05)
     p.wait()
     done = 'horizontal loading done' in open(os.path.join(killed, 'log.lammps'), errors='replace').read()
-    print(f'     killed {delay:.2f} s after the first checkpoint (rc {p.returncode})')
+    print(f'     killed {delay:.2f} s after the first checkpoint inside the loading (rc {p.returncode})')
     if not check('the run was killed during the loading', p.returncode != 0 and not done, f'rc {p.returncode}'):
         return exit_code()
     on2 = os.path.join(top, 'on2ranks')
