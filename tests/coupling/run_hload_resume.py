@@ -12,9 +12,10 @@ Runs (1 DEM rank, N particles Toyoura x36, head travel D_END, plates shell, head
   split     as `single`, with the loading as two runs split at S (load_split): what LIGGGHTS itself does at a run
             boundary, which a resumed run cannot avoid (read_restart, then a new run: neighbour lists, contacts
             and the fixes are set up again; doc/fix_shell_couple.md, Restart). It is the reference scale;
-  ranks2    as `single` on 2 DEM ranks: the scale of the rank count (another summation order, DEM's chaos);
-  on2ranks  the killed run's folder (copied before its resume) resumed on 2 DEM ranks: a restart on another rank
-            count.
+  ranks2    as `whole` on 2 DEM ranks: the scale of the rank count (another summation order, DEM's chaos);
+  on2ranks  the killed run's folder (copied before its resume) resumed on 2 DEM ranks: a restart 1 -> 2 ranks;
+  on1rank   a copy of ranks2's folder, its newest checkpoint removed, resumed on 1 rank from the one before: a
+            restart 2 -> 1 ranks.
 Checks:
   * checkpoints do not change the run: `whole` = `single` to all digits (load_displacement.csv);
   * resume_point.py finds a complete checkpoint and cuts the CSVs there; the resumed run ends cleanly;
@@ -23,7 +24,8 @@ Checks:
   * after S the load differs from `whole`'s by no more than `split`'s does (largest difference over the rows):
     resuming perturbs the run no more than a run boundary in the same process does;
   * resumed on 2 ranks: ends cleanly with the same rows, and after S its load is no farther from `whole` than the
-    run boundary and the rank count together move it (the sum of the two largest differences);
+    run boundary and the rank count together move it (the sum of the two largest differences); resumed on 1 rank
+    from the 2-rank run's checkpoint: the same, against `ranks2`;
   * the restored partner writes its own plate series (plates_from_S.pvd) and the first series stays;
   * bad input: a resume with another setting (fric) is refused naming the variable, its value and the
     checkpoint's; resume_point.py on a folder without checkpoints stops with a message; a resume with plates
@@ -128,21 +130,41 @@ def main():
           d_resume <= d_boundary, f'{d_resume} > {d_boundary}')
 
     # a restart on another rank count: the same checkpoint resumed on 2 DEM ranks
-    ranks2, rc, text = run_hload('ranks2', top, ARGS.n, ARGS.d_end, '-var', 'ckpt_every', '0', guard=GUARD, np=2)
+    ranks2, rc, text = run_hload('ranks2', top, ARGS.n, ARGS.d_end, *ck, guard=GUARD, np=2)
     ok2 = check('the uninterrupted run on 2 ranks ends cleanly', rc == 0, text[-2000:])
+    lr2 = loads(ranks2) if ok2 else {}
+    d_ranks = max(abs(lr2.get(s, float('inf')) - lw[s]) for s in after) if after and ok2 else 0.0
     subprocess.run([sys.executable, RESUME_POINT, on2], capture_output=True, text=True)
     rc, text, secs = run(hload_cmd(on2, ARGS.n, ARGS.d_end, *ck, '-var', 'resume', str(step), np=2), on2, GUARD)
     print(f'     resumed on 2 ranks: {secs:.1f} s')
     if ok2 and check('the checkpoint of a 1-rank run resumes on 2 ranks', rc == 0, text[-2500:]):
-        l2, lr2 = loads(on2), loads(ranks2)
+        l2 = loads(on2)
         check('resumed on 2 ranks: the uninterrupted run\'s steps, none lost or repeated',
               steps_in_file(on2) == steps_in_file(whole), f'{steps_in_file(on2)}')
         d_on2 = max(abs(l2.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
-        d_ranks = max(abs(lr2.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
         print(f'     after step {step}: resumed on 2 ranks - uninterrupted {d_on2:.4g} N; 2 ranks - 1 rank, '
               f'uninterrupted: {d_ranks:.4g} N; run boundary {d_boundary:.4g} N')
         check('resumed on 2 ranks: no farther from the uninterrupted run than a run boundary and the rank count',
               d_on2 <= d_boundary + d_ranks, f'{d_on2} > {d_boundary} + {d_ranks}')
+
+    # a restart 2 -> 1 ranks: ranks2's checkpoint before its last one, resumed on 1 rank
+    if ok2:
+        on1 = os.path.join(top, 'on1rank')
+        shutil.copytree(ranks2, on1)
+        cks = sorted(int(f[6:-8]) for f in os.listdir(os.path.join(on1, 'checkpoint')) if f.endswith('.restart'))
+        os.remove(os.path.join(on1, 'checkpoint', f'hload_{cks[-1]}.restart'))
+        r = subprocess.run([sys.executable, RESUME_POINT, on1], capture_output=True, text=True)
+        s1 = int(r.stdout.split()[-1]) if r.returncode == 0 else None
+        rc, text, secs = run(hload_cmd(on1, ARGS.n, ARGS.d_end, *ck, '-var', 'resume', str(s1)), on1, GUARD)
+        print(f'     the 2-rank run resumed on 1 rank from step {s1}: {secs:.1f} s')
+        if check('the checkpoint of a 2-rank run resumes on 1 rank', rc == 0 and s1 is not None, text[-2500:]):
+            l1 = loads(on1)
+            after1 = [s for s in lr2 if s > s1]
+            d_on1 = max(abs(l1.get(s, float('inf')) - lr2[s]) for s in after1) if after1 else 0.0
+            print(f'     after step {s1}: resumed on 1 rank - 2-rank uninterrupted {d_on1:.4g} N')
+            check('resumed on 1 rank: the 2-rank run\'s steps, and no farther from it than a run boundary and the rank '
+                  'count', steps_in_file(on1) == steps_in_file(ranks2) and d_on1 <= d_boundary + d_ranks,
+                  f'{d_on1} > {d_boundary} + {d_ranks}')
     check('the restored partner writes its own plate series, the first one stays',
           os.path.exists(os.path.join(killed, f'plates_from_{step}.pvd')) and
           os.path.exists(os.path.join(killed, 'plates.pvd')), os.listdir(killed))
