@@ -13,7 +13,10 @@ Each partner is run three ways:
   single    run N
   split     run N/2, write_restart, run N/2 in the same process
   restarted a fresh lmp process: read_restart of the split run's file, the same fixes re-created, run N/2
+  restarted_mpmd (mock only) the same, with the mock started by mpirun next to lmp (MPMD launch) instead of
+            spawned: a restart spawn -> MPMD
 Checks:
+  * restarted_mpmd = restarted, bit for bit (thermo and the forces the mock received);
   * restarted = split, bit for bit: thermo output (17 digits, incl. the coupling output f_cpl), the final particle
     dump, and (mock) the forces the structure received; this is what stock LIGGGHTS does (checked on `stock`),
     except the mesh stress module's totals f_base, which LIGGGHTS sums in its local element order (changed by
@@ -27,6 +30,7 @@ usage: run_restart_cases.py MOCK_EXECUTABLE   (lmp, shellfe and mpiexec from DSP
 DSPILE_MPIEXEC). A run that does not end within 180 s is a failure (a hang).
 """
 import math
+import shlex
 import os
 import sys
 import tempfile
@@ -144,9 +148,13 @@ def thermo_rows(text):
 
 def lmp_run(w, name, partner, body, tag):
     couple, stl, cols = couple_line(partner, f'forces_{tag}.txt')
+    cmd = MPIEXEC + ['-np', str(NP), LMP, '-in', name, '-log', f'log.{tag}']
+    if tag == 'restarted_mpmd':   # the same mock, started by mpirun next to lmp (MPMD) instead of spawned
+        couple = 'fix cpl all shell/couple partner mpmd every 10 timeout 60'
+        cmd += [':', '-np', '1', MOCK] + shlex.split(MOCK_PLATE) + ['--record', f'forces_{tag}.txt']
     text = HEAD + body.replace('{TAIL}', TAIL.format(couple=couple, stl=stl, cpl_columns=cols))
     open(os.path.join(w, name), 'w').write(text)
-    rc, out, t = run(MPIEXEC + ['-np', str(NP), LMP, '-in', name, '-log', f'log.{tag}'], w)
+    rc, out, t = run(cmd, w)
     check(f'{partner}: {tag} run', rc == 0, out[-2500:])
     return out if rc == 0 else None, t
 
@@ -164,7 +172,8 @@ def load_diff(rows_a, rows_b, col):
 
 def case(d, partner):
     results = {}
-    for tag in ('single', 'split', 'restarted'):
+    # mock: also restarted under an MPMD launch, from the restart file of the spawned split run
+    for tag in ('single', 'split', 'restarted') + (('restarted_mpmd',) if partner == 'mock' else ()):
         w = os.path.join(d, partner, tag)
         os.makedirs(w)
         if partner == 'stock':
@@ -187,6 +196,13 @@ def case(d, partner):
             return None
         print(f'     {partner} {tag}: {t:.1f} s')
         results[tag] = (w, thermo_rows(out), out)
+    if 'restarted_mpmd' in results:
+        th_m = results['restarted_mpmd'][1]
+        rec_m = open(os.path.join(results['restarted_mpmd'][0], 'forces_restarted_mpmd.txt')).read().splitlines()
+        rec_r = open(os.path.join(results['restarted'][0], 'forces_restarted.txt')).read().splitlines()
+        check('mock: restarted under MPMD = restarted spawned, bit for bit (thermo and the forces the structure '
+              'received)', th_m == results['restarted'][1] and rec_m == rec_r and len(rec_m) == N // 20,
+              f'\nmpmd    {th_m[-1:]}\nspawned {results["restarted"][1][-1:]}; {len(rec_m)} vs {len(rec_r)} exchanges')
     (ws, th_s, _), (wp, th_p, _), (wr, th_r, out_r) = results['single'], results['split'], results['restarted']
     second = [r for r in th_p if int(r[0]) >= N // 2]
     second = second[len(second) - len(th_r):]  # the split run's second run: the rows the restarted run prints
