@@ -29,6 +29,13 @@ using namespace closure;
 
 namespace {
 
+// The first value of a column of a model's output (its state at the start), NaN if there is no such column.
+double first_value(const closure::CsvTable& t, const std::string& column) {
+  for (size_t c = 0; c < t.columns.size(); ++c)
+    if (t.columns[c] == column) return t.rows.empty() ? NAN : t.rows.front()[c];
+  return NAN;
+}
+
 struct Options {
   std::string mode, setup, data, out = "closure_out", cache, effect;
   double strength = NAN, grid = 0.0;
@@ -123,6 +130,7 @@ int run_mode(const Options& o) {
   std::string analysed_file = data_file;
   bool validation = o.mode == "validate";
   std::string truth_effect, truth_var;
+  double truth_porosity = NAN, baseline_porosity = NAN;
   if (validation) {
     if (o.effect.empty()) usage("validate needs --effect NAME|none|hidden:VAR");
     if (!is_prime(o.seed) || o.seed <= 10000) usage("--seed must be a prime > 10000 (an unseen packing)");
@@ -156,9 +164,17 @@ int run_mode(const Options& o) {
     spec.note = "made by dspile-closure validate from the model on an unseen packing, with noise at the "
                 "uncertainties above (the effect and strength are in truth.json, which the analysis does not read)";
     write_synthetic(setup, data, truth_run[0].table, spec, analysed_file);
+    // The case posed, stated: the truth run's porosity at the start against the baseline's on the same packing
+    // seed (no effect). An effect that acts while the packing is made shows here (model_runner.cpp:
+    // preparation_of); NaN if the model's output has no porosity column.
+    auto baseline_run = runner.run({runner.request(o.seed, {})});
+    truth_porosity = first_value(truth_run[0].table, "porosity");
+    baseline_porosity = first_value(baseline_run[0].table, "porosity");
     write_json(o.out + "/truth.json", Json{{"effect", truth_effect}, {"var", truth_var},
                                            {"strength", number_or_null(o.strength)}, {"seed", o.seed},
-                                           {"noise_seed", o.noise_seed}});
+                                           {"noise_seed", o.noise_seed},
+                                           {"truth_porosity", number_or_null(truth_porosity)},
+                                           {"baseline_porosity", number_or_null(baseline_porosity)}});
   }
   MeasuredData analysed = load_measured(setup, analysed_file);
   ClosureAnalysis analysis(setup, analysed, runner);
@@ -172,7 +188,9 @@ int run_mode(const Options& o) {
     Json checks = Json::array();
     std::string md = "## Validation\n\ntruth: " + truth_effect +
                      (truth_var.empty() ? "" : " (" + truth_var + " = " + format_number(o.strength) + ")") +
-                     ", packing " + std::to_string(o.seed) + " (unseen)\n\n";
+                     ", packing " + std::to_string(o.seed) + " (unseen); porosity at the start: truth run " +
+                     format_number(truth_porosity) + ", baseline on the same packing seed " +
+                     format_number(baseline_porosity) + "\n\n";
     auto check = [&](const std::string& name, bool ok, const std::string& detail) {
       checks.push_back({{"check", name}, {"passed", ok}, {"detail", detail}});
       md += "- " + name + ": " + (ok ? "PASS" : "FAIL") + " (" + detail + ")\n";
@@ -193,6 +211,8 @@ int run_mode(const Options& o) {
             "chi2 " + format_number(res.chi2_before) + " -> " + format_number(res.chi2_after));
     }
     ctx.extra["validation"] = {{"truth_effect", truth_effect}, {"truth_var", truth_var},
+                               {"truth_porosity", number_or_null(truth_porosity)},
+                               {"baseline_porosity", number_or_null(baseline_porosity)},
                                {"truth_strength", number_or_null(o.strength)}, {"seed", o.seed},
                                {"strength_rel_error", number_or_null(rel_err)}, {"checks", checks},
                                {"passed", passed}};

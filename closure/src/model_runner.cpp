@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -185,27 +186,35 @@ RunResult ModelRunner::run_one(const RunRequest& r, const std::string& check_fil
   return res;
 }
 
+// The preparation run of a request: the model's parameters, the seed and the preparation overrides, and every
+// variable that is neither a parameter nor a catalog effect (a validation's hidden variable, e.g. the
+// preparation friction): such a variable may act while the packing is made, so the packing must be made with it.
+// Catalog effects act after the preparation (inputs/effects/*.in are included after it), so the packing of a
+// seed is shared by all their strengths.
+RunRequest ModelRunner::preparation_of(const RunRequest& r) const {
+  std::set<std::string> effect_vars;
+  for (const auto& ef : setup_.effects) effect_vars.insert(ef.var);
+  RunRequest p;
+  for (const auto& kv : r.vars)
+    if (setup_.params.count(kv.first) || kv.first == "seed" || !effect_vars.count(kv.first)) p.vars[kv.first] = kv.second;
+  for (const auto& kv : setup_.prepare_overrides) p.vars[kv.first] = kv.second;
+  return p;
+}
+
 std::vector<RunResult> ModelRunner::run(const std::vector<RunRequest>& requests) {
   if (setup_.prepare_output.empty()) return run_pool(requests, setup_.output_file, true);
-  // the preparation of each packing once: model parameters and seed only (no effect acts before shearing)
+  // the preparation of each packing once (per seed, parameters and hidden variables)
   std::vector<RunRequest> preps;
-  std::map<std::string, size_t> prep_of_seed;
+  std::map<std::string, size_t> prep_of_key;
   for (const auto& r : requests) {
-    RunRequest p;
-    for (const auto& kv : r.vars)
-      if (setup_.params.count(kv.first) || kv.first == "seed") p.vars[kv.first] = kv.second;
-    for (const auto& kv : setup_.prepare_overrides) p.vars[kv.first] = kv.second;
+    RunRequest p = preparation_of(r);
     std::string k = key(p);
-    if (!prep_of_seed.count(k)) { prep_of_seed[k] = preps.size(); preps.push_back(p); }
+    if (!prep_of_key.count(k)) { prep_of_key[k] = preps.size(); preps.push_back(p); }
   }
   auto prepared = run_pool(preps, setup_.prepare_output, false);
   std::vector<RunRequest> main_runs = requests;
   for (auto& r : main_runs) {
-    RunRequest p;
-    for (const auto& kv : r.vars)
-      if (setup_.params.count(kv.first) || kv.first == "seed") p.vars[kv.first] = kv.second;
-    for (const auto& kv : setup_.prepare_overrides) p.vars[kv.first] = kv.second;
-    const std::string path = prepared[prep_of_seed.at(key(p))].folder + "/" + setup_.prepare_output;
+    const std::string path = prepared[prep_of_key.at(key(preparation_of(r)))].folder + "/" + setup_.prepare_output;
     for (const auto& kv : setup_.prepare_pass) {
       r.vars[kv.first] = substitute(kv.second, [&](const std::string& name) -> std::optional<std::string> {
         if (name == "prepared") return path;

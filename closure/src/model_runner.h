@@ -28,6 +28,9 @@ class ModelRunner {
   std::vector<RunResult> run(const std::vector<RunRequest>& requests);
   // Request for one packing with the given effect strengths (names are the effects' variables).
   RunRequest request(long seed, const std::map<std::string, double>& strengths) const;
+  // The run that prepares the packing of request r (set-ups with prepare_output; model_runner.cpp says which
+  // variables it carries).
+  RunRequest preparation_of(const RunRequest& r) const;
   int runs_done() const { return runs_done_; }
   int runs_reused() const { return runs_reused_; }
   double seconds_in_runs() const { return seconds_in_runs_; }

@@ -22,7 +22,19 @@ if 'out' not in v:
 rng = random.Random(int(v.get('seed', '1')))
 a_pk, a_dil, a_ep = rng.gauss(0, 1), rng.gauss(0, 1), rng.gauss(0, 1)   # packing scatter
 shape, rough, stiff, rate, xk = (g('eff_shape'), g('eff_rough'), g('eff_stiff'), g('eff_rate'), g('eff_xkratio'))
-r_peak = 4.6 + 0.12 * a_pk + 6.0 * shape + 3.0 * rough + 0.2 * rate
+# The preparation (set-ups with prepare_output, fake_triaxial_prep.cfg): every run writes ${out}/packing.data with
+# the porosity its preparation friction gives (0.386 at the default 0.1, looser with more friction); a run given
+# `prepare read` takes the porosity of its packing, and a denser packing is stronger. Without `prepare` (the other
+# set-ups) the curves are as before and the porosity column reads 0.4.
+porosity_made = 0.386 + 0.3 * (g('fric_prep', 0.1) - 0.1)
+with open(v['out'] + '/packing.data', 'w') as f:
+    f.write(f'porosity {porosity_made:.6g}\n')
+porosity = 0.4
+dense = 0.0
+if v.get('prepare') == 'read':
+    porosity = float(open(v['packing']).read().split()[1])
+    dense = 0.386 - porosity
+r_peak = 4.6 + 0.12 * a_pk + 6.0 * shape + 3.0 * rough + 0.2 * rate + 60.0 * dense
 r_res = 3.2 + 0.08 * a_pk + 8.0 * shape + 1.0 * rough + 0.1 * rate
 eps_p = 3.0 + 0.15 * a_ep - 2.0 * stiff + 0.5 * rough
 dil = 1.0 + 0.05 * a_dil + 2.0 * shape + 0.5 * rough - 0.3 * rate
@@ -38,5 +50,5 @@ with open(v['out'] + '/triaxial.csv', 'w') as f:
         r = 1.0 + (r_peak - 1.0) * rise * soft + (r_res - 1.0) * rise * (1.0 - soft)
         ev = 0.3 * e * math.exp(-2.0 * t) - dil * max(0.0, e - 0.4 * eps_p) * (1.0 - 0.5 * xk)
         phi = math.degrees(math.asin((r - 1.0) / (r + 1.0)))
-        f.write(f'{k},{e:.6g},{50*r:.6g},50,{r:.6g},{phi:.6g},{ev:.6g},0.4,4.5\n')
+        f.write(f'{k},{e:.6g},{50*r:.6g},50,{r:.6g},{phi:.6g},{ev:.6g},{porosity:.6g},4.5\n')
 print('fake_lmp done')

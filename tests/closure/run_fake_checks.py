@@ -2,7 +2,9 @@
 """The closure tool's logic against fake_lmp.py, a closed-form stand-in for lmp whose effects are known exactly:
 1. an undeclared catalog effect on an unseen packing is named, its strength recovered within 25 %, the weighted
    error at least halved (the tool's own validation checks, against the truth it is not told);
-2. data without an effect get none;  3. an effect outside the catalog ends unexplained;
+2. data without an effect get none;  3. an effect outside the catalog ends unexplained; a hidden variable that acts
+   in the preparation (fake_triaxial_prep.cfg) is applied to the truth run's preparation and the report states the
+   truth's and the baseline's porosity;
 4. a repeated analysis computes nothing (cache), a changed include file or model binary recomputes everything.
 
 usage: run_fake_checks.py DSPILE_CLOSURE   (the dspile-closure executable)
@@ -53,6 +55,21 @@ def main():
     check('out-of-catalog effect ends unexplained', r.returncode == 0 and rep and rep['validation']['passed'],
           rep and 'verdict %s, best %s' % (rep['verdict'], rep['candidates'][0]['name']) or r.stderr[-500:], show=True)
     check('figure written', os.path.getsize(os.path.join(tmp, 'hidden', 'closure.png')) > 10000)
+
+    # a hidden variable that acts while the packing is made (the preparation friction) must reach the truth run's
+    # own preparation: fake_lmp makes porosity 0.386 + 0.3 (fric_prep - 0.1), denser is stronger
+    prep_cfg = os.path.join(HERE, 'fake_triaxial_prep.cfg')
+    r, rep = tool(['validate', '--setup', prep_cfg, '--cache', cache, '--grid', '0.25'] + SMALL +
+                  ['--effect', 'hidden:fric_prep', '--strength', '0.03', '--seed', '10093'], os.path.join(tmp, 'prep'))
+    v = rep and rep['validation']
+    check('hidden preparation friction: the truth run was prepared with it (porosity 0.365), the baseline without '
+          '(0.386), both in the report', v and abs(v['truth_porosity'] - 0.365) < 1e-6 and
+          abs(v['baseline_porosity'] - 0.386) < 1e-6,
+          v and f"truth {v['truth_porosity']}, baseline {v['baseline_porosity']}" or r.stderr[-500:], show=True)
+    check('hidden preparation friction: the data carry the density difference (not "no effect needed")',
+          rep and rep['verdict'] != 'no_effect_needed' and rep['chi2_before'] > rep['noise_limit_chi2'],
+          rep and f"verdict {rep['verdict']}, chi2 {rep['chi2_before']:.3g}, noise level {rep['noise_limit_chi2']:.3g}"
+          or r.stderr[-500:], show=True)
 
     # cache: the same analysis again runs nothing
     r, rep = tool(base + ['--effect', 'none', '--seed', '10079'], os.path.join(tmp, 'none_again'))
