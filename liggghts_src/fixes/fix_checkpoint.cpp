@@ -9,7 +9,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <regex>
 #include <string>
 #include <system_error>
 #include <utility>
@@ -83,12 +82,7 @@ void FixCheckpoint::write_checkpoint() {
   const std::string file = prefix_ + "_" + std::to_string(static_cast<long long>(update->ntimestep)) + ".restart";
   std::string tmp = file + ".tmp";
   // LIGGGHTS' writer, as its `restart N` output does it during a run (every rank takes part; rank 0 writes)
-  {
-    WriteRestart writer(lmp);
-    std::vector<char> name(tmp.begin(), tmp.end());
-    name.push_back('\0');
-    writer.write(name.data());
-  }
+  WriteRestart(lmp).write(&tmp[0]);
   int ok = 1;
   std::string why;
   if (comm->me == 0) {
@@ -111,14 +105,17 @@ void FixCheckpoint::write_checkpoint() {
 void FixCheckpoint::drop_old_checkpoints() const {
   const std::filesystem::path p(prefix_);
   const std::filesystem::path dir = p.parent_path().empty() ? std::filesystem::path(".") : p.parent_path();
-  const std::regex name(std::regex_replace(p.filename().string(), std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)") +
-                        R"(_(\d+)\.restart)");
+  const std::string head = p.filename().string() + "_", tail = ".restart";
   std::vector<std::pair<long long, std::filesystem::path>> found;
   std::error_code ec;
   for (const auto &entry : std::filesystem::directory_iterator(dir, ec)) {
-    std::smatch m;
+    // PREFIX_<digits>.restart only (not the .tmp of a write in progress, nor another prefix)
     const std::string f = entry.path().filename().string();
-    if (std::regex_match(f, m, name)) found.emplace_back(std::stoll(m[1].str()), entry.path());
+    if (f.size() <= head.size() + tail.size() || f.compare(0, head.size(), head) != 0 ||
+        f.compare(f.size() - tail.size(), tail.size(), tail) != 0)
+      continue;
+    const std::string step = f.substr(head.size(), f.size() - head.size() - tail.size());
+    if (step.find_first_not_of("0123456789") == std::string::npos) found.emplace_back(std::stoll(step), entry.path());
   }
   std::sort(found.begin(), found.end());
   for (size_t i = 0; i + static_cast<size_t>(keep_) < found.size(); ++i) std::filesystem::remove(found[i].second, ec);

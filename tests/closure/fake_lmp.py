@@ -22,7 +22,7 @@ if 'out' not in v:
 rng = random.Random(int(v.get('seed', '1')))
 a_pk, a_dil, a_ep = rng.gauss(0, 1), rng.gauss(0, 1), rng.gauss(0, 1)   # packing scatter
 shape, rough, stiff, rate, xk = (g('eff_shape'), g('eff_rough'), g('eff_stiff'), g('eff_rate'), g('eff_xkratio'))
-# The preparation (set-ups with prepare_output, fake_triaxial_prep.cfg): every run writes ${out}/packing.data with
+# The preparation (set-ups with prepare_output: run_fake_checks.py makes one): every run writes ${out}/packing.data with
 # the porosity its preparation friction gives (0.386 at the default 0.1, looser with more friction); a run given
 # `prepare read` takes the porosity of its packing, and a denser packing is stronger. Without `prepare` (the other
 # set-ups) the curves are as before and the porosity column reads 0.4.

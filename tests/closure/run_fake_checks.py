@@ -3,7 +3,7 @@
 1. an undeclared catalog effect on an unseen packing is named, its strength recovered within 25 %, the weighted
    error at least halved (the tool's own validation checks, against the truth it is not told);
 2. data without an effect get none;  3. an effect outside the catalog ends unexplained; a hidden variable that acts
-   in the preparation (fake_triaxial_prep.cfg) is applied to the truth run's preparation and the report states the
+   in the preparation (fake_triaxial.cfg with a preparation stage) is applied to the truth run's preparation and the report states the
    truth's and the baseline's porosity;
 4. a repeated analysis computes nothing (cache), a changed include file or model binary recomputes everything.
 
@@ -58,7 +58,14 @@ def main():
 
     # a hidden variable that acts while the packing is made (the preparation friction) must reach the truth run's
     # own preparation: fake_lmp makes porosity 0.386 + 0.3 (fric_prep - 0.1), denser is stronger
-    prep_cfg = os.path.join(HERE, 'fake_triaxial_prep.cfg')
+    # fake_triaxial.cfg with a preparation stage, as closure/setups/triaxial.cfg has, and the preparation friction
+    # taken out of the parameters, so that the validation can hide it
+    prep_cfg = os.path.join(tmp, 'fake_triaxial_prep.cfg')
+    text = open(cfg).read().replace(' -var fric_prep ${fric_prep}', '').replace('\nfric_prep = 0.30\n', '\n')
+    text = text.replace('= ../../', '= ' + TOP + '/').replace('lmp = fake_lmp.py', 'lmp = ' + os.path.join(HERE, 'fake_lmp.py'))
+    text = text.replace('[params]', 'prepare_overrides = eps_end=0.0001\nprepare_output = packing.data\n'
+                        'prepare_pass = prepare=read packing=${prepared}\n\n[params]', 1)
+    open(prep_cfg, 'w').write(text)
     r, rep = tool(['validate', '--setup', prep_cfg, '--cache', cache, '--grid', '0.25'] + SMALL +
                   ['--effect', 'hidden:fric_prep', '--strength', '0.03', '--seed', '10093'], os.path.join(tmp, 'prep'))
     v = rep and rep['validation']
