@@ -200,6 +200,9 @@ ClosureResult ClosureAnalysis::run() {
     }
     return res;
   };
+  // A residual already within noise needs nothing: any candidate would fit noise (data scatter and the unseen
+  // packing), however much it lowers the criterion. The signatures above stay in the report for the record.
+  if (res.chi2_before <= res.noise_limit) return no_effect("no effect is added to a residual within noise");
   std::vector<size_t> top;
   // The packing-equivalent strength is a scale estimated from K packings (K - 1 degrees of freedom), so the
   // guard "|strength| > z x s_pack" takes the Student-t quantile with the normal z's two-sided confidence

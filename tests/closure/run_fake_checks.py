@@ -2,7 +2,7 @@
 """The closure tool's logic against fake_lmp.py, a closed-form stand-in for lmp whose effects are known exactly:
 1. an undeclared catalog effect on an unseen packing is named, its strength recovered within 25 %, the weighted
    error at least halved (the tool's own validation checks, against the truth it is not told);
-2. data without an effect get none;  3. an effect outside the catalog ends unexplained; a hidden variable that acts
+2. data without an effect get none, nor does a residual within noise;  3. an effect outside the catalog ends unexplained; a hidden variable that acts
    in the preparation (fake_triaxial.cfg with a preparation stage) is applied to the truth run's preparation and the report states the
    truth's and the baseline's porosity;
 4. a repeated analysis computes nothing (cache), a changed include file or model binary recomputes everything.
@@ -54,6 +54,16 @@ def main():
                   os.path.join(tmp, 'hidden'))
     check('out-of-catalog effect ends unexplained', r.returncode == 0 and rep and rep['validation']['passed'],
           rep and 'verdict %s, best %s' % (rep['verdict'], rep['candidates'][0]['name']) or r.stderr[-500:], show=True)
+    # a residual within noise gets no effect, even where a candidate would lower the criterion: packing 10141 with
+    # a small out-of-catalog change (kn/ks x 1.03) is within noise; the code before issue 14 added loading_rate there
+    r, rep = tool(base + ['--effect', 'hidden:eff_xkratio', '--strength', '0.03', '--seed', '10141'],
+                  os.path.join(tmp, 'within_noise'))
+    check('a residual within noise (where a candidate lowers the criterion) gets no effect',
+          rep and rep['chi2_before'] <= rep['noise_limit_chi2'] and min(c['delta_BIC'] for c in rep['candidates']) < 0
+          and rep['effect_added'] == '' and rep['verdict'] == 'no_effect_needed',
+          rep and 'chi2 %.4g, noise level %.4g, best dBIC %.3g (%s), added %r, verdict %s' % (
+              rep['chi2_before'], rep['noise_limit_chi2'], rep['candidates'][0]['delta_BIC'],
+              rep['candidates'][0]['name'], rep['effect_added'], rep['verdict']) or r.stderr[-500:], show=True)
     check('figure written', os.path.getsize(os.path.join(tmp, 'hidden', 'closure.png')) > 10000)
 
     # a hidden variable that acts while the packing is made (the preparation friction) must reach the truth run's
