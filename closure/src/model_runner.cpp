@@ -186,14 +186,16 @@ RunResult ModelRunner::run_one(const RunRequest& r, const std::string& check_fil
   return res;
 }
 
-// The preparation run of a request: the model's parameters, the seed and the preparation overrides, and every
-// variable that is neither a parameter nor a catalog effect (a validation's hidden variable, e.g. the
-// preparation friction): such a variable may act while the packing is made, so the packing must be made with it.
-// Catalog effects act after the preparation (inputs/effects/*.in are included after it), so the packing of a
-// seed is shared by all their strengths.
+// The preparation run of a request: the model's parameters, the seed and the preparation overrides, the
+// variables of the catalog effects with `stage = preparation` (the initial density: they act while the packing is
+// made, so each strength gets its own packings), and every variable that is neither a parameter nor a catalog
+// effect (a validation's hidden variable, e.g. the preparation friction): such a variable may act while the
+// packing is made, so the packing must be made with it. The other catalog effects act after the preparation
+// (inputs/effects/triaxial.in is included after it), so the packing of a seed is shared by all their strengths.
 RunRequest ModelRunner::preparation_of(const RunRequest& r) const {
-  std::set<std::string> effect_vars;
-  for (const auto& ef : setup_.effects) effect_vars.insert(ef.var);
+  std::set<std::string> effect_vars;   // the variables that do not reach the preparation
+  for (const auto& ef : setup_.effects)
+    if (ef.stage != "preparation") effect_vars.insert(ef.var);
   RunRequest p;
   for (const auto& kv : r.vars)
     if (setup_.params.count(kv.first) || kv.first == "seed" || !effect_vars.count(kv.first)) p.vars[kv.first] = kv.second;

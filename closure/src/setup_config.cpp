@@ -226,7 +226,7 @@ Setup load_setup(const std::string& path, const std::map<std::string, std::strin
       fe.unit = get(s, "unit");
       st.features.push_back(fe);
     } else if (s.type == "effect") {
-      check_keys(c, s, {"var", "probe", "min", "max", "unit", "physics"}, {"var", "probe"});
+      check_keys(c, s, {"var", "probe", "min", "max", "unit", "physics", "stage"}, {"var", "probe"});
       EffectSpec ef;
       ef.name = s.name;
       ef.var = get(s, "var");
@@ -238,6 +238,11 @@ Setup load_setup(const std::string& path, const std::map<std::string, std::strin
                            "] probe must be non-zero and inside [min, max]");
       ef.unit = get(s, "unit");
       ef.physics = get(s, "physics");
+      ef.stage = get(s, "stage", "shear");
+      if (ef.stage != "shear" && ef.stage != "preparation")
+        throw ClosureError(where(c, s.value_line.at("stage")) + ": [effect " + s.name + "] stage = '" + ef.stage +
+                           "' is not allowed: shear (acts after the preparation, the default) or preparation (acts "
+                           "while the packing is made)");
       st.effects.push_back(ef);
     } else if (s.type == "search") {
       check_keys(c, s, {"seeds", "max_fit_runs", "fit_tol", "noise_z", "criterion", "scatter_window", "shrinkage", "strength_z",

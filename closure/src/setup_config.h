@@ -47,6 +47,10 @@ struct EffectSpec {
   double min = 0.0, max = 1e300;  // physical range of the strength
   std::string unit;
   std::string physics;      // one line; the full text is in doc/closure.md
+  // "shear" (default): acts after the preparation, so all strengths share a seed's packing; "preparation": acts
+  // while the packing is made (e.g. the initial density), so its variable goes to the preparation run
+  // (ModelRunner::preparation_of) and each strength gets its own packings
+  std::string stage = "shear";
 };
 
 struct SearchSpec {

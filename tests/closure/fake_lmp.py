@@ -25,8 +25,9 @@ shape, rough, stiff, rate, xk = (g('eff_shape'), g('eff_rough'), g('eff_stiff'),
 # The preparation (set-ups with prepare_output: run_fake_checks.py makes one): every run writes ${out}/packing.data with
 # the porosity its preparation friction gives (0.386 at the default 0.1, looser with more friction); a run given
 # `prepare read` takes the porosity of its packing, and a denser packing is stronger. Without `prepare` (the other
-# set-ups) the curves are as before and the porosity column reads 0.4.
-porosity_made = 0.386 + 0.3 * (g('fric_prep', 0.1) - 0.1)
+# set-ups) the curves are as before and the porosity column reads 0.4. The density effect eff_dens (added preparation
+# friction, inputs/effects/triaxial_prepare.in) acts here only: on the packing made.
+porosity_made = 0.386 + 0.3 * (g('fric_prep', 0.1) + g('eff_dens') - 0.1)
 with open(v['out'] + '/packing.data', 'w') as f:
     f.write(f'porosity {porosity_made:.6g}\n')
 porosity = 0.4

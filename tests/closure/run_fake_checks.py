@@ -88,6 +88,25 @@ def main():
           rep and f"verdict {rep['verdict']}, chi2 {rep['chi2_before']:.3g}, noise level {rep['noise_limit_chi2']:.3g}"
           or r.stderr[-500:], show=True)
 
+    # the initial density as a catalog effect acting in the preparation (stage = preparation): its section taken
+    # from closure/setups/triaxial.cfg; a density difference hidden in the data (strength -0.07: porosity
+    # 0.386 - 0.3 x 0.07 = 0.365 in fake_lmp) must be named and its strength recovered within 25 %
+    real_cfg = open(os.path.join(TOP, 'closure', 'setups', 'triaxial.cfg')).read()
+    dens_section = real_cfg[real_cfg.index('[effect initial_density]'):real_cfg.index('[search]')]
+    dens_cfg = os.path.join(tmp, 'fake_triaxial_dens.cfg')
+    open(dens_cfg, 'w').write(text.replace('[search]', dens_section + '[search]'))
+    r, rep = tool(['validate', '--setup', dens_cfg, '--cache', cache, '--grid', '0.25'] + SMALL +
+                  ['--effect', 'initial_density', '--strength', '-0.07', '--seed', '10093'], os.path.join(tmp, 'dens'))
+    v = rep and rep['validation']
+    check('hidden density difference (eff_dens -0.07) recovered by the preparation-stage density effect',
+          r.returncode == 0 and v and v['passed'] and rep['effect_added'] == 'initial_density',
+          rep and 'named %s, strength %s, chi2 %.3g -> %.3g' % (rep['effect_added'], rep['strength_fitted'],
+                                                              rep['chi2_before'], rep['chi2_after']) or r.stderr[-500:],
+          show=True)
+    check('density effect: the report states the truth run\'s porosity (0.365) and the baseline\'s (0.386)',
+          v and abs(v['truth_porosity'] - 0.365) < 1e-6 and abs(v['baseline_porosity'] - 0.386) < 1e-6,
+          v and f"truth {v['truth_porosity']}, baseline {v['baseline_porosity']}" or '', show=True)
+
     # cache: the same analysis again runs nothing
     r, rep = tool(base + ['--effect', 'none', '--seed', '10079'], os.path.join(tmp, 'none_again'))
     check('repeated analysis reuses every run', rep and rep['runs_done'] == 0 and rep['runs_reused'] > 0,
