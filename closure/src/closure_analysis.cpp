@@ -108,6 +108,32 @@ double ClosureAnalysis::chi2(const Prediction& p) const {
   return whiten(cmp_->data_vector() - p.mean).squaredNorm();
 }
 
+// A fitted strength is compared with the size the effect physically should have for the data's specimen
+// (expected_min / expected_max of its [effect] section): outside it the fit compensates something else, or the
+// expectation is wrong; either way the report says so, with both numbers and the expectation's source.
+void ClosureAnalysis::expected_warnings(ClosureResult& res) const {
+  res.warnings.clear();
+  for (const auto& a : res.added)
+    for (const auto& ef : setup_.effects) {
+      if (ef.name != a.name || (std::isnan(ef.expected_min) && std::isnan(ef.expected_max))) continue;
+      const bool below = !std::isnan(ef.expected_min) && a.strength < ef.expected_min;
+      const bool above = !std::isnan(ef.expected_max) && a.strength > ef.expected_max;
+      if (!below && !above) continue;
+      ExpectedWarning w;
+      w.effect = a.name;
+      w.strength = a.strength;
+      w.expected_min = ef.expected_min;
+      w.expected_max = ef.expected_max;
+      w.source = ef.expected_source;
+      w.text = a.name + ": fitted strength " + format_number(a.strength) + " " + ef.unit + " lies " +
+               (below ? "below" : "above") + " the expected range [" +
+               (std::isnan(ef.expected_min) ? std::string("-inf") : format_number(ef.expected_min)) + ", " +
+               (std::isnan(ef.expected_max) ? std::string("inf") : format_number(ef.expected_max)) +
+               "] for the data's specimen (" + ef.expected_source + ")";
+      res.warnings.push_back(w);
+    }
+}
+
 double ClosureAnalysis::penalty() const {
   // one extra parameter: AIC adds 2, BIC adds ln(n); and choosing one of M candidates (a prior 1/M on each,
   // against 1 for "no effect") adds 2 ln M, so that trying more candidates does not make a false find likelier
@@ -275,6 +301,8 @@ ClosureResult ClosureAnalysis::run() {
   res.after = preds.at(bp->s);
   res.chi2_after = bp->chi2;
   res.residual_after = d - res.after.mean;
+  res.added = {{best.name, best.var, best.unit, res.s_fit}};
+  expected_warnings(res);
   if (res.chi2_after <= res.noise_limit) {
     res.verdict = "explained";
     res.message = best.name + " at " + format_number(res.s_fit) + " " + best.unit +

@@ -3,6 +3,7 @@
 // fit of the best candidate's strength, error after, verdict.
 #pragma once
 #include <Eigen/Dense>
+#include <cmath>
 #include <map>
 #include <memory>
 #include <string>
@@ -38,11 +39,26 @@ struct Candidate {
 
 struct FitPoint { double s, chi2; };
 
+struct AddedEffect {
+  std::string name, var, unit;
+  double strength = 0;
+};
+
+// A fitted strength outside the effect's physically expected range for the data's specimen (expected_min/max)
+struct ExpectedWarning {
+  std::string effect;
+  double strength = 0, expected_min = NAN, expected_max = NAN;
+  std::string source;   // expected_source: why that range is expected
+  std::string text;     // the sentence of the report
+};
+
 struct ClosureResult {
   std::string verdict;              // explained / partly_explained / unexplained / no_effect_needed
   std::string message;
   std::string best;                 // the effect added ("" if none)
   double s_fit = 0;
+  std::vector<AddedEffect> added;   // every effect added with its fitted strength (empty if none)
+  std::vector<ExpectedWarning> warnings;   // fitted strengths outside their expected range
   std::vector<FitPoint> fit_points; // real-run chi2 along the best candidate's strength
   double chi2_before = 0, chi2_after = 0;
   int n = 0;                        // compared entries
@@ -66,6 +82,7 @@ class ClosureAnalysis {
   Eigen::VectorXd whiten(const Eigen::VectorXd& v) const;
   double chi2(const Prediction& p) const;
   double penalty() const;
+  void expected_warnings(ClosureResult& res) const;
 
   const Setup& setup_;
   const MeasuredData& data_;

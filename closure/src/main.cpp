@@ -222,6 +222,7 @@ int run_mode(const Options& o) {
   std::printf("verdict: %s\n%s\nchi2 before %.4g after %.4g (noise level %.4g, n %d)\nreport: %s/closure_report.md\n",
               res.verdict.c_str(), res.message.c_str(), res.chi2_before, res.chi2_after, res.noise_limit, res.n,
               o.out.c_str());
+  for (const auto& w : res.warnings) std::printf("warning: %s\n", w.text.c_str());
   if (validation) std::printf("validation %s\n", passed ? "PASSED" : "FAILED");
   return validation && !passed ? 2 : 0;
 }

@@ -109,6 +109,14 @@ void write_report(const std::string& out_dir, const Setup& setup, const Measured
   j["message"] = r.message;
   j["effect_added"] = r.best;
   j["strength_fitted"] = r.best.empty() ? Json(nullptr) : jnum(r.s_fit);
+  j["effects_added"] = Json::array();
+  for (const auto& a : r.added)
+    j["effects_added"].push_back({{"name", a.name}, {"var", a.var}, {"unit", a.unit}, {"strength", jnum(a.strength)}});
+  j["warnings"] = Json::array();
+  for (const auto& w : r.warnings)
+    j["warnings"].push_back({{"effect", w.effect}, {"strength", jnum(w.strength)},
+                             {"expected_min", jnum(w.expected_min)}, {"expected_max", jnum(w.expected_max)},
+                             {"expected_source", w.source}, {"text", w.text}});
   j["fit_points"] = Json::array();
   for (const auto& p : r.fit_points) j["fit_points"].push_back({{"strength", jnum(p.s)}, {"chi2", jnum(p.chi2)}});
   j["candidates"] = Json::array();
@@ -152,8 +160,9 @@ void write_report(const std::string& out_dir, const Setup& setup, const Measured
   m << "\n- compared: " << r.n << " entries up to " << num(cmp.x_cut()) << " " << setup.abscissa_unit
     << " (" << setup.abscissa_data << ")\n- wall time " << num(ctx.wall_seconds) << " s, " << ctx.runs_done
     << " model runs, " << ctx.runs_reused << " reused from the cache\n\n"
-    << "**Verdict: " << r.verdict << "** — " << r.message << "\n\n"
-    << "chi2 (generalised, DEM scatter + data uncertainty as noise): before " << num(r.chi2_before) << ", after "
+    << "**Verdict: " << r.verdict << "** — " << r.message << "\n\n";
+  for (const auto& w : r.warnings) m << "**Warning:** " << w.text << "\n\n";
+  m     << "chi2 (generalised, DEM scatter + data uncertainty as noise): before " << num(r.chi2_before) << ", after "
     << num(r.chi2_after) << "; noise level " << num(r.noise_limit) << " (n + " << num(setup.search.noise_z)
     << " sqrt(2n))\n\n## Candidates (ranked by " << setup.search.criterion << ")\n\n"
     << "| rank | effect | probe | signature/noise | linearised strength (+- std. error) | packing-equivalent strength | chi2 linearised | chi2 probe runs | d"

@@ -226,7 +226,8 @@ Setup load_setup(const std::string& path, const std::map<std::string, std::strin
       fe.unit = get(s, "unit");
       st.features.push_back(fe);
     } else if (s.type == "effect") {
-      check_keys(c, s, {"var", "probe", "min", "max", "unit", "physics", "stage"}, {"var", "probe"});
+      check_keys(c, s, {"var", "probe", "min", "max", "unit", "physics", "stage", "expected_min", "expected_max",
+                        "expected_source"}, {"var", "probe"});
       EffectSpec ef;
       ef.name = s.name;
       ef.var = get(s, "var");
@@ -238,6 +239,16 @@ Setup load_setup(const std::string& path, const std::map<std::string, std::strin
                            "] probe must be non-zero and inside [min, max]");
       ef.unit = get(s, "unit");
       ef.physics = get(s, "physics");
+      if (s.values.count("expected_min")) ef.expected_min = to_finite(c, s, "expected_min", -INFINITY);
+      if (s.values.count("expected_max")) ef.expected_max = to_finite(c, s, "expected_max", -INFINITY);
+      ef.expected_source = get(s, "expected_source");
+      if ((s.values.count("expected_min") || s.values.count("expected_max")) && ef.expected_source.empty())
+        throw ClosureError(where(c, s.line) + ": [effect " + s.name + "] expected_min / expected_max need "
+                           "expected_source (why that strength is expected: it is the warning's reason)");
+      if (ef.expected_min > ef.expected_max)
+        throw ClosureError(where(c, s.value_line.at("expected_min")) + ": [effect " + s.name + "] expected_min = " +
+                           s.values.at("expected_min") + " is above expected_max = " + s.values.at("expected_max") +
+                           "; allowed: expected_min <= expected_max");
       ef.stage = get(s, "stage", "shear");
       if (ef.stage != "shear" && ef.stage != "preparation")
         throw ClosureError(where(c, s.value_line.at("stage")) + ": [effect " + s.name + "] stage = '" + ef.stage +

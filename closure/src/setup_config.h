@@ -3,6 +3,7 @@
 // measured columns (channels), which scalar features are compared, and the catalog of candidate effects.
 // See doc/closure.md for every key.
 #pragma once
+#include <cmath>
 #include <map>
 #include <string>
 #include <vector>
@@ -51,6 +52,10 @@ struct EffectSpec {
   // while the packing is made (e.g. the initial density), so its variable goes to the preparation run
   // (ModelRunner::preparation_of) and each strength gets its own packings
   std::string stage = "shear";
+  // physically expected strength for the data's specimen (optional; NaN = not given) and why: a fit outside it
+  // gets a warning in the report (ClosureResult::warnings)
+  double expected_min = NAN, expected_max = NAN;
+  std::string expected_source;
 };
 
 struct SearchSpec {

@@ -107,6 +107,28 @@ def main():
           v and abs(v['truth_porosity'] - 0.365) < 1e-6 and abs(v['baseline_porosity'] - 0.386) < 1e-6,
           v and f"truth {v['truth_porosity']}, baseline {v['baseline_porosity']}" or '', show=True)
 
+    check('density effect: a fit inside the expected range of triaxial.cfg gets no warning',
+          rep and rep['warnings'] == [], rep and 'warnings %s' % rep['warnings'] or '', show=True)
+    # the same analysis (all runs from the cache) with a deliberately set expected range that excludes the truth
+    import re
+    out_cfg = os.path.join(tmp, 'fake_triaxial_dens_expected.cfg')
+    section = re.sub(r'expected_min = .*', 'expected_min = 0.0', dens_section)
+    section = re.sub(r'expected_max = .*', 'expected_max = 0.05', section)
+    section = re.sub(r'expected_source = .*', 'expected_source = a range set to exclude the truth (test)', section)
+    open(out_cfg, 'w').write(text.replace('[search]', section + '[search]'))
+    r, rep = tool(['validate', '--setup', out_cfg, '--cache', cache, '--grid', '0.25'] + SMALL +
+                  ['--effect', 'initial_density', '--strength', '-0.07', '--seed', '10093'], os.path.join(tmp, 'dens_w'))
+    w = rep and rep['warnings']
+    md = os.path.exists(os.path.join(tmp, 'dens_w', 'closure_report.md')) and \
+        open(os.path.join(tmp, 'dens_w', 'closure_report.md')).read() or ''
+    check('density effect: a fit outside a deliberately set expected range [0, 0.05] is warned of (JSON and markdown, '
+          'both numbers and the reason)',
+          w and len(w) == 1 and w[0]['effect'] == 'initial_density' and w[0]['expected_min'] == 0.0 and
+          w[0]['expected_max'] == 0.05 and abs(w[0]['strength'] - rep['strength_fitted']) < 1e-9 and
+          'below the expected range [0, 0.05]' in w[0]['text'] and 'exclude the truth' in w[0]['text'] and
+          '**Warning:** ' + w[0]['text'] in md,
+          w and w[0]['text'] or (r.stderr[-500:] if r else ''), show=True)
+
     # cache: the same analysis again runs nothing
     r, rep = tool(base + ['--effect', 'none', '--seed', '10079'], os.path.join(tmp, 'none_again'))
     check('repeated analysis reuses every run', rep and rep['runs_done'] == 0 and rep['runs_reused'] > 0,
