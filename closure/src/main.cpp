@@ -4,6 +4,7 @@
 //   dspile-closure validate --setup FILE --effect NAME|none|hidden:VAR [--strength S] --seed PRIME
 //                           [--noise-seed N] [--grid DX] [--out DIR] [--cache DIR] [--jobs N] [--set KEY=VALUE ...]
 //   dspile-closure check-data --setup FILE [--data CSV]
+//   dspile-closure predict  --setup FILE --report DIR | --baseline [--out DIR] [--cache DIR] [--jobs N] [--set K=V ...]
 //
 // --set KEY=VALUE overrides a model parameter (N, eps_end, erate, ...), search.seeds="a b c",
 // search.max_fit_runs, effects=a,b (keep only these candidates) or lmp=PATH.
@@ -37,7 +38,8 @@ double first_value(const closure::CsvTable& t, const std::string& column) {
 }
 
 struct Options {
-  std::string mode, setup, data, out = "closure_out", cache, effect;
+  std::string mode, setup, data, out = "closure_out", cache, effect, report;
+  bool out_given = false, baseline = false;
   double strength = NAN, grid = 0.0;
   long seed = 0;
   unsigned long noise_seed = 1;
@@ -52,7 +54,9 @@ struct Options {
                "  dspile-closure run --setup FILE [--data CSV] [--out DIR] [--cache DIR] [--jobs N] [--set K=V ...]\n"
                "  dspile-closure validate --setup FILE --effect NAME|none|hidden:VAR [--strength S] --seed PRIME\n"
                "                 [--noise-seed N] [--grid DX] [--out DIR] [--cache DIR] [--jobs N] [--set K=V ...]\n"
-               "  dspile-closure check-data --setup FILE [--data CSV]\n",
+               "  dspile-closure check-data --setup FILE [--data CSV]\n"
+               "  dspile-closure predict --setup FILE --report DIR | --baseline [--out DIR] [--cache DIR] [--jobs N]\n"
+               "                 [--set K=V ...]\n",
                why.c_str());
   std::exit(1);
 }
@@ -69,7 +73,8 @@ Options parse(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) o.command_line += (i ? " " : "") + std::string(argv[i]);
   if (argc < 2) usage("no mode given");
   o.mode = argv[1];
-  if (o.mode != "run" && o.mode != "validate" && o.mode != "check-data") usage("unknown mode '" + o.mode + "'");
+  if (o.mode != "run" && o.mode != "validate" && o.mode != "check-data" && o.mode != "predict")
+    usage("unknown mode '" + o.mode + "'; allowed: run, validate, check-data, predict");
   for (int i = 2; i < argc; ++i) {
     std::string a = argv[i];
     auto val = [&]() -> std::string {
@@ -78,7 +83,9 @@ Options parse(int argc, char** argv) {
     };
     if (a == "--setup") o.setup = val();
     else if (a == "--data") o.data = val();
-    else if (a == "--out") o.out = val();
+    else if (a == "--out") { o.out = val(); o.out_given = true; }
+    else if (a == "--report") o.report = val();
+    else if (a == "--baseline") o.baseline = true;
     else if (a == "--cache") o.cache = val();
     else if (a == "--jobs") o.jobs = static_cast<int>(parse_double(a, val()));
     else if (a == "--effect") o.effect = val();
@@ -94,6 +101,15 @@ Options parse(int argc, char** argv) {
     } else usage("unknown option '" + a + "'");
   }
   if (o.setup.empty()) usage("--setup FILE is required");
+  if (o.mode == "predict") {
+    if (o.baseline == !o.report.empty())
+      usage("predict needs exactly one of --report DIR (the fitted model of a report folder written by run) and "
+            "--baseline (the set-up's model without effects)");
+    if (!o.data.empty()) usage("predict does not read data; --data is not allowed");
+    if (!o.out_given) o.out = "closure_prediction";
+  } else if (o.baseline || !o.report.empty()) {
+    usage("--report and --baseline belong to the predict mode");
+  }
   if (o.jobs <= 0) o.jobs = std::max(1u, std::thread::hardware_concurrency());
   if (o.cache.empty()) o.cache = o.out + "/cache";
   return o;
@@ -111,7 +127,113 @@ bool is_prime(long n) {
   return true;
 }
 
+// The model's prediction over the set-up's packings, with the strengths of a fit (a report folder's
+// strengths_after: every effect variable the fit set) or without effects (--baseline), and the --set overrides
+// (e.g. another confining stress). Writes OUT/prediction.csv (abscissa, per channel the mean over the packings and
+// its sample standard deviation) and OUT/prediction.json (which model, which overrides, each packing's porosity).
+// The measured data are not read.
+int predict_mode(const Options& o) {
+  Setup setup = load_setup(o.setup, o.sets);
+  std::map<std::string, double> strengths;
+  std::vector<std::string> effects;
+  if (!o.baseline) {
+    const std::string rep_file = o.report + "/closure_report.json";
+    std::ifstream in(rep_file);
+    if (!in) usage("predict --report " + o.report + ": no " + rep_file + " (a report folder written by run or validate)");
+    Json rep;
+    try {
+      rep = Json::parse(in);
+    } catch (const std::exception& e) {
+      throw ClosureError(rep_file + ": not a JSON report (" + e.what() + ")");
+    }
+    if (!rep.contains("strengths_after") || !rep["strengths_after"].is_object())
+      throw ClosureError(rep_file + ": no object 'strengths_after' (the fitted strengths); is it a closure report?");
+    std::string allowed;
+    for (const auto& ef : setup.effects) allowed += (allowed.empty() ? "" : ", ") + ef.var;
+    for (const auto& kv : rep["strengths_after"].items()) {
+      const EffectSpec* ef = nullptr;
+      for (const auto& e : setup.effects) if (e.var == kv.key()) ef = &e;
+      if (!ef)
+        throw ClosureError(rep_file + ": strengths_after." + kv.key() + " is not an effect variable of " + o.setup +
+                           "; allowed: " + (allowed.empty() ? std::string("(none)") : allowed));
+      if (!kv.value().is_number())
+        throw ClosureError(rep_file + ": strengths_after." + kv.key() + " = " + kv.value().dump() + " is not a number");
+      strengths[kv.key()] = kv.value().get<double>();
+      effects.push_back(ef->name);
+    }
+  }
+  make_folder(o.out);
+  ModelRunner runner(setup, o.cache, o.jobs);
+  std::vector<RunRequest> reqs;
+  for (long seed : setup.search.seeds) reqs.push_back(runner.request(seed, strengths));
+  std::fprintf(stderr, "predict: %zu packings, %s\n", reqs.size(),
+               strengths.empty() ? "no effects" : ("strengths of " + o.report).c_str());
+  auto runs = runner.run(reqs);
+  // the common abscissa: up to the end of the shortest run, 200 intervals (as the report's curves)
+  double x_end = 1e300;
+  std::vector<std::vector<Curve>> curves(runs.size());
+  for (size_t k = 0; k < runs.size(); ++k)
+    for (const auto& ch : setup.channels) {
+      curves[k].push_back(sim_curve(runs[k].table, setup.abscissa_sim, ch.sim_column));
+      x_end = std::min(x_end, curves[k].back().x_max());
+    }
+  const int n_grid = 200;
+  const double K = static_cast<double>(runs.size());
+  Json porosity = Json::object();
+  std::string porosity_line;
+  for (size_t k = 0; k < runs.size(); ++k) {
+    const double p = first_value(runs[k].table, "porosity");
+    porosity[std::to_string(setup.search.seeds[k])] = number_or_null(p);
+    if (!std::isnan(p)) porosity_line += " " + std::to_string(setup.search.seeds[k]) + ":" + format_number(p);
+  }
+  std::string strengths_line, sets_line;
+  for (const auto& kv : strengths) strengths_line += " " + kv.first + "=" + format_number(kv.second);
+  for (const auto& kv : o.sets) sets_line += " " + kv.first + "=" + kv.second;
+  std::ofstream f(o.out + "/prediction.csv");
+  if (!f) throw ClosureError(o.out + "/prediction.csv: cannot write");
+  f << "# dspile-closure predict: " << setup.name << " (" << o.setup << ")\n"
+    << "# model: " << (o.baseline ? "baseline (no effects)" : "fitted, from " + o.report) << ";"
+    << (strengths_line.empty() ? " no effect strengths" : " strengths" + strengths_line) << "\n"
+    << "# overrides (--set):" << (sets_line.empty() ? " none" : sets_line) << "\n# packings (seeds):";
+  for (long s : setup.search.seeds) f << " " << s;
+  f << "\n# porosity at the start per packing:" << (porosity_line.empty() ? " (no porosity column)" : porosity_line)
+    << "\n# per channel: the mean over the packings and its sample standard deviation (_std, K - 1) across them\n";
+  f << setup.abscissa_sim;
+  for (const auto& ch : setup.channels) f << "," << ch.sim_column << "," << ch.sim_column << "_std";
+  f << "\n";
+  for (int i = 0; i <= n_grid; ++i) {
+    const double x = x_end * i / n_grid;
+    f << format_number(x);
+    for (size_t c = 0; c < setup.channels.size(); ++c) {
+      double sum = 0, sum2 = 0;
+      for (size_t k = 0; k < runs.size(); ++k) sum += curves[k][c].at(x);
+      const double mean = sum / K;
+      for (size_t k = 0; k < runs.size(); ++k) sum2 += std::pow(curves[k][c].at(x) - mean, 2);
+      f << "," << format_number(mean) << "," << format_number(K > 1 ? std::sqrt(sum2 / (K - 1.0)) : NAN);
+    }
+    f << "\n";
+  }
+  f.close();
+  if (!f) throw ClosureError(o.out + "/prediction.csv: cannot write");
+  Json strengths_json = Json::object();
+  for (const auto& kv : strengths) strengths_json[kv.first] = number_or_null(kv.second);
+  Json sets_json = Json::object();
+  for (const auto& kv : o.sets) sets_json[kv.first] = kv.second;
+  Json params = Json::object();
+  for (const auto& kv : setup.params) params[kv.first] = kv.second;
+  write_json(o.out + "/prediction.json",
+             Json{{"setup", setup.name}, {"setup_file", o.setup}, {"command", o.command_line},
+                  {"model", o.baseline ? "baseline" : "fitted"}, {"report", o.report}, {"effects", effects},
+                  {"strengths", strengths_json}, {"overrides", sets_json}, {"params", params},
+                  {"seeds", setup.search.seeds}, {"porosity", porosity}, {"abscissa_end", number_or_null(x_end)},
+                  {"runs_done", runner.runs_done()}, {"runs_reused", runner.runs_reused()}});
+  std::printf("prediction: %s/prediction.csv (%zu packings, %s)\n", o.out.c_str(), runs.size(),
+              strengths_line.empty() ? "no effects" : strengths_line.c_str() + 1);
+  return 0;
+}
+
 int run_mode(const Options& o) {
+  if (o.mode == "predict") return predict_mode(o);
   auto t0 = std::chrono::steady_clock::now();
   Setup setup = load_setup(o.setup, o.sets);
   const std::string data_file = o.data.empty() ? setup.data_file : o.data;

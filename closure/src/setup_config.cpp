@@ -318,7 +318,16 @@ Setup load_setup(const std::string& path, const std::map<std::string, std::strin
     } else if (kv.first.rfind("lmp", 0) == 0 && kv.first == "lmp") {
       st.lmp_binary = kv.second;
     } else {
-      st.params[kv.first] = kv.second;   // a model parameter (run size N, eps_end, erate, ...)
+      // a model parameter (run size N, eps_end, erate, p_conf, ...): only a [params] key reaches the command, so
+      // any other name would be ignored silently
+      if (!st.params.count(kv.first)) {
+        std::string list;
+        for (const auto& p : st.params) list += " " + p.first;
+        throw ClosureError("--set " + kv.first + "=" + kv.second + ": '" + kv.first + "' is not a [params] key of " +
+                           path + "; allowed: [params] keys (" + list.substr(list.empty() ? 0 : 1) +
+                           "), search.seeds, search.max_fit_runs, search.shrinkage, effects, lmp");
+      }
+      st.params[kv.first] = kv.second;
     }
   }
   return st;

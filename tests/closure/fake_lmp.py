@@ -2,47 +2,34 @@
 """A stand-in for lmp in the closure tool's own tests: takes lmp's command line (-in FILE -var NAME VALUE ...),
 writes ${out}/triaxial.csv with the columns of inputs/in.triaxial from a closed-form curve whose effect signatures
 are known exactly (linear in each strength), plus a smooth packing-to-packing scatter chosen by the seed.
-It tests the tool's logic (alignment, noise model, signatures, ranking, fit), not the physics."""
+It tests the tool's logic (alignment, noise model, signatures, ranking, fit), not the physics.
+`curve` is the closed form itself: the tests compare the tool's predictions with it (run_fake_checks.py)."""
 import math
 import random
 import sys
 
-args = sys.argv[1:]
-v = {}
-i = 0
-while i < len(args):
-    if args[i] == '-var':
-        v[args[i + 1]] = args[i + 2]
-        i += 3
-    else:
-        i += 2 if args[i] in ('-in', '-log', '-screen') else 1
-g = lambda k, d=0.0: float(v.get(k, d))
-if 'out' not in v:
-    sys.exit('fake_lmp: ERROR: -var out missing')
-rng = random.Random(int(v.get('seed', '1')))
-a_pk, a_dil, a_ep = rng.gauss(0, 1), rng.gauss(0, 1), rng.gauss(0, 1)   # packing scatter
-shape, rough, stiff, rate, xk = (g('eff_shape'), g('eff_rough'), g('eff_stiff'), g('eff_rate'), g('eff_xkratio'))
-# The preparation (set-ups with prepare_output: run_fake_checks.py makes one): every run writes ${out}/packing.data with
-# the porosity its preparation friction gives (0.386 at the default 0.1, looser with more friction); a run given
-# `prepare read` takes the porosity of its packing, and a denser packing is stronger. Without `prepare` (the other
-# set-ups) the curves are as before and the porosity column reads 0.4. The density effect eff_dens (added preparation
-# friction, inputs/effects/triaxial_prepare.in) acts here only: on the packing made.
-porosity_made = 0.386 + 0.3 * (g('fric_prep', 0.1) + g('eff_dens') - 0.1)
-with open(v['out'] + '/packing.data', 'w') as f:
-    f.write(f'porosity {porosity_made:.6g}\n')
-porosity = 0.4
-dense = 0.0
-if v.get('prepare') == 'read':
-    porosity = float(open(v['packing']).read().split()[1])
-    dense = 0.386 - porosity
-r_peak = 4.6 + 0.12 * a_pk + 6.0 * shape + 3.0 * rough + 0.2 * rate + 60.0 * dense
-r_res = 3.2 + 0.08 * a_pk + 8.0 * shape + 1.0 * rough + 0.1 * rate
-eps_p = 3.0 + 0.15 * a_ep - 2.0 * stiff + 0.5 * rough
-dil = 1.0 + 0.05 * a_dil + 2.0 * shape + 0.5 * rough - 0.3 * rate
-eps_end = 100.0 * g('eps_end', 0.1)
-with open(v['out'] + '/triaxial.csv', 'w') as f:
-    f.write('step,eps_a_pct,sigma1_kPa,sigma3_kPa,stress_ratio,phi_mob_deg,eps_v_pct,porosity,coordination\n')
-    n = 200
+
+def packing_scatter(seed):
+    """the packing's deviations (peak, dilatancy, strain at peak), standard normal, chosen by the seed"""
+    rng = random.Random(int(seed))
+    return rng.gauss(0, 1), rng.gauss(0, 1), rng.gauss(0, 1)
+
+
+def curve(v, scatter=(0.0, 0.0, 0.0), dense=0.0, n=200):
+    """rows (eps_a_pct, stress_ratio, eps_v_pct) of the model with variables v (name -> value) on a packing with
+    the given scatter (0: the mean packing) and density offset dense = 0.386 - porosity"""
+    g = lambda k, d=0.0: float(v.get(k, d))
+    a_pk, a_dil, a_ep = scatter
+    shape, rough, stiff, rate, xk = (g('eff_shape'), g('eff_rough'), g('eff_stiff'), g('eff_rate'), g('eff_xkratio'))
+    # a higher confining stress lowers the peak and the dilatancy of a dense sand (Bolton 1986, Geotechnique
+    # 36(1):65-78: the dilatancy index falls with ln p'); none at the set-ups' 50 kPa
+    lp = math.log(g('p_conf', 50000.0) / 50000.0)
+    r_peak = 4.6 + 0.12 * a_pk + 6.0 * shape + 3.0 * rough + 0.2 * rate + 60.0 * dense - 0.5 * lp
+    r_res = 3.2 + 0.08 * a_pk + 8.0 * shape + 1.0 * rough + 0.1 * rate
+    eps_p = 3.0 + 0.15 * a_ep - 2.0 * stiff + 0.5 * rough
+    dil = 1.0 + 0.05 * a_dil + 2.0 * shape + 0.5 * rough - 0.3 * rate - 0.2 * lp
+    eps_end = 100.0 * g('eps_end', 0.1)
+    rows = []
     for k in range(n + 1):
         e = eps_end * k / n
         t = e / eps_p
@@ -50,6 +37,45 @@ with open(v['out'] + '/triaxial.csv', 'w') as f:
         soft = math.exp(-max(0.0, e - eps_p) / (3.0 + 10 * xk))
         r = 1.0 + (r_peak - 1.0) * rise * soft + (r_res - 1.0) * rise * (1.0 - soft)
         ev = 0.3 * e * math.exp(-2.0 * t) - dil * max(0.0, e - 0.4 * eps_p) * (1.0 - 0.5 * xk)
-        phi = math.degrees(math.asin((r - 1.0) / (r + 1.0)))
-        f.write(f'{k},{e:.6g},{50*r:.6g},50,{r:.6g},{phi:.6g},{ev:.6g},{porosity:.6g},4.5\n')
-print('fake_lmp done')
+        rows.append((e, r, ev))
+    return rows
+
+
+def porosity_made(v):
+    """The preparation: the porosity its friction gives (0.386 at the default 0.1, looser with more friction); the
+    density effect eff_dens (added preparation friction, inputs/effects/triaxial_prepare.in) acts here only"""
+    return 0.386 + 0.3 * (float(v.get('fric_prep', 0.1)) + float(v.get('eff_dens', 0.0)) - 0.1)
+
+
+def main(args):
+    v = {}
+    i = 0
+    while i < len(args):
+        if args[i] == '-var':
+            v[args[i + 1]] = args[i + 2]
+            i += 3
+        else:
+            i += 2 if args[i] in ('-in', '-log', '-screen') else 1
+    if 'out' not in v:
+        sys.exit('fake_lmp: ERROR: -var out missing')
+    # Every run writes ${out}/packing.data with the porosity its preparation gives; a run given `prepare read` (set-ups
+    # with prepare_output: run_fake_checks.py makes one) takes the porosity of its packing, and a denser packing is
+    # stronger. Without `prepare` (the other set-ups) the curves are as before and the porosity column reads 0.4.
+    with open(v['out'] + '/packing.data', 'w') as f:
+        f.write(f'porosity {porosity_made(v):.6g}\n')
+    porosity = 0.4
+    dense = 0.0
+    if v.get('prepare') == 'read':
+        porosity = float(open(v['packing']).read().split()[1])
+        dense = 0.386 - porosity
+    sigma3 = float(v.get('p_conf', 50000.0)) / 1000.0
+    with open(v['out'] + '/triaxial.csv', 'w') as f:
+        f.write('step,eps_a_pct,sigma1_kPa,sigma3_kPa,stress_ratio,phi_mob_deg,eps_v_pct,porosity,coordination\n')
+        for k, (e, r, ev) in enumerate(curve(v, packing_scatter(v.get('seed', '1')), dense)):
+            phi = math.degrees(math.asin((r - 1.0) / (r + 1.0)))
+            f.write(f'{k},{e:.6g},{sigma3*r:.6g},{sigma3:.6g},{r:.6g},{phi:.6g},{ev:.6g},{porosity:.6g},4.5\n')
+    print('fake_lmp done')
+
+
+if __name__ == '__main__':
+    main(sys.argv[1:])

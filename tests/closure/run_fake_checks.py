@@ -17,6 +17,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))   # fake_lmp's closed form
 from dspile_checks import arguments, check, exit_code  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -128,6 +129,88 @@ def main():
           'below the expected range [0, 0.05]' in w[0]['text'] and 'exclude the truth' in w[0]['text'] and
           '**Warning:** ' + w[0]['text'] in md,
           w and w[0]['text'] or (r.stderr[-500:] if r else ''), show=True)
+
+    # predict: the fitted model of a report folder at another confining stress, against fake_lmp's closed form
+    from fake_lmp import curve, packing_scatter
+    import csv as csvmod
+
+    def predict(args, out):
+        r = subprocess.run([CLOSURE, 'predict'] + args + ['--out', out, '--cache', cache] + SMALL,
+                           capture_output=True, text=True)
+        pj = os.path.join(out, 'prediction.json')
+        if r.returncode or not os.path.exists(pj):
+            return r, None, None
+        rows = [row for row in csvmod.DictReader(l for l in open(os.path.join(out, 'prediction.csv'))
+                                                 if not l.startswith('#'))]
+        return r, json.load(open(pj)), rows
+
+    K = len(SMALL[-1].split('=')[1].split())
+
+    seeds = [int(x) for x in SMALL[-1].split('=')[1].split()]
+
+    def against(rows, v):
+        # the prediction is the mean (and sample standard deviation) over the set-up's packings: the closed form
+        # averaged over the same packings' scatter (fake_lmp.packing_scatter) is its exact truth, to the 6 digits
+        # fake_lmp writes. (The closed form of the zero-scatter packing is not: fake_lmp's dilatancy scatter is
+        # 0.93 +- 0.16 on these six seeds, not 0 +- 1, and that curve lies 0.4 % off in eps_v at 10 %.) Also the
+        # closed form at the set-ups' 50 kPa, to show that the override acted.
+        per_seed = [curve(v, packing_scatter(sd)) for sd in seeds]
+        at50 = [curve(dict(v, p_conf=50000.0), packing_scatter(sd)) for sd in seeds]
+        worst, moved = 0.0, 1e300
+        for j, row in enumerate(rows):
+            for col, i in (('stress_ratio', 1), ('eps_v_pct', 2)):
+                vals = [c[j][i] for c in per_seed]
+                mean = sum(vals) / K
+                std = (sum((x - mean) ** 2 for x in vals) / (K - 1)) ** 0.5
+                tol = 2e-5 * max(1.0, abs(mean))
+                worst = max(worst, abs(float(row[col]) - mean) / tol, abs(float(row[col + '_std']) - std) / tol)
+                if j == len(rows) - 1:
+                    moved = min(moved, abs(sum(c[j][i] for c in at50) / K - mean) / tol)
+        return len(rows) == len(per_seed[0]) and \
+            all(abs(float(r_['eps_a_pct']) - t[0]) < 1e-9 for r_, t in zip(rows, per_seed[0])), worst, moved
+
+    fitted = json.load(open(os.path.join(tmp, 'shape_rolling', 'closure_report.json')))['strengths_after']
+    r, pj, rows = predict(['--setup', cfg, '--report', os.path.join(tmp, 'shape_rolling'), '--set', 'p_conf=98000'],
+                          os.path.join(tmp, 'pred'))
+    ok = pj and against(rows, dict(fitted, p_conf=98000.0, eps_end=0.10))
+    check('predict: the fitted model (shape %.4g) at p_conf 98 kPa: mean and std over the packings are the closed '
+          'form\'s, the 50 kPa curve is not' % fitted.get('eff_shape', float('nan')),
+          ok and ok[0] and ok[1] <= 1.0 and ok[2] > 1.0 and pj['strengths'] == fitted and
+          pj['overrides'].get('p_conf') == '98000' and pj['model'] == 'fitted',
+          ok and 'worst deviation %.3g of the allowed 2e-5 (relative), 50 kPa curve at the end %.3g of it; strengths %s' % (
+              ok[1], ok[2], pj['strengths'])
+          or r.stderr[-500:], show=True)
+    r, pj, rows = predict(['--setup', cfg, '--baseline', '--set', 'p_conf=98000'], os.path.join(tmp, 'pred_base'))
+    ok = pj and against(rows, {'p_conf': 98000.0, 'eps_end': 0.10})
+    check('predict --baseline: the Table 1 model at 98 kPa is the closed form without effects',
+          ok and ok[0] and ok[1] <= 1.0 and pj['strengths'] == {} and pj['model'] == 'baseline',
+          ok and 'worst deviation %.3g of the allowed' % ok[1] or r.stderr[-500:], show=True)
+    base_rows = rows
+    r, pj, rows = predict(['--setup', cfg, '--report', os.path.join(tmp, 'none'), '--set', 'p_conf=98000'],
+                          os.path.join(tmp, 'pred_none'))
+    check('predict from a report without a fit: the baseline prediction', pj and pj['strengths'] == {} and rows == base_rows,
+          pj and 'strengths %s, same rows as --baseline: %s' % (pj['strengths'], rows == base_rows) or r.stderr[-500:],
+          show=True)
+    # a preparation-stage fit: each packing's porosity in prediction.json; and the data file is never read
+    nodata_cfg = os.path.join(tmp, 'fake_triaxial_dens_nodata.cfg')
+    open(nodata_cfg, 'w').write(open(dens_cfg).read().replace('data = ' + TOP + '/data/', 'data = /nonexistent/'))
+    r, pj, rows = predict(['--setup', nodata_cfg, '--report', os.path.join(tmp, 'dens')], os.path.join(tmp, 'pred_dens'))
+    s_dens = json.load(open(os.path.join(tmp, 'dens', 'closure_report.json')))['strengths_after'].get('eff_dens', 0.0)
+    check('predict: the density fit (eff_dens %.4g) gives each packing porosity 0.386 + 0.3 eff_dens; the set-up\'s '
+          'data file (absent) is not read' % s_dens,
+          pj and len(pj['porosity']) == K and all(abs(p - (0.386 + 0.3 * s_dens)) < 2e-6 for p in pj['porosity'].values()),
+          pj and 'porosity %s' % pj['porosity'] or r.stderr[-500:], show=True)
+    for name, args, want in (
+            ('neither --report nor --baseline', ['--setup', cfg], 'exactly one of --report DIR'),
+            ('both --report and --baseline', ['--setup', cfg, '--baseline', '--report', tmp], 'exactly one of --report DIR'),
+            ('a report folder without closure_report.json', ['--setup', cfg, '--report', tmp], 'closure_report.json'),
+            ('an unknown --set key', ['--setup', cfg, '--baseline', '--set', 'p_cnof=98000'], "'p_cnof' is not a [params] key"),
+            ('a fitted effect the set-up does not have', ['--setup', cfg, '--report', os.path.join(tmp, 'dens')],
+             'strengths_after.eff_dens is not an effect variable')):
+        r, pj, rows = predict(args, os.path.join(tmp, 'pred_bad'))
+        check('predict, bad arguments (%s): a clear error' % name,
+              r.returncode == 1 and pj is None and 'ERROR' in r.stderr and want in r.stderr,
+              r.stderr.strip().splitlines()[0] if r.stderr.strip() else 'exit %d' % r.returncode, show=True)
 
     # cache: the same analysis again runs nothing
     r, rep = tool(base + ['--effect', 'none', '--seed', '10079'], os.path.join(tmp, 'none_again'))
