@@ -134,6 +134,85 @@ void ClosureAnalysis::expected_warnings(ClosureResult& res) const {
     }
 }
 
+// Two effects at once, when the best single one leaves the residual above the noise. Every pair of the best
+// effect with another candidate whose signature stands out of its packing noise is fitted jointly in the
+// linearisation (both whitened signatures against the baseline residual, strengths clamped to their ranges); the
+// pair with the lowest linearised chi2 is run at that start and refined with real runs by the chord method (the
+// step from the linearised signatures applied to the real residual of the best point so far), up to
+// max_fit_runs runs or a step below fit_tol. It is accepted only if its real chi2 beats the single effect's by more
+// than the criterion's penalty for one more strength (the same one the single effect paid against no effect).
+void ClosureAnalysis::fit_pair(ClosureResult& res, const Eigen::MatrixXd& A, const Eigen::VectorXd& w0, double pen,
+                               double zs, const EffectSpec& first) {
+  auto column = [&](const std::string& name) {
+    for (size_t j = 0; j < setup_.effects.size(); ++j) if (setup_.effects[j].name == name) return static_cast<int>(j);
+    return -1;
+  };
+  const int i1 = column(first.name);
+  auto clamp = [](double s, const EffectSpec& e) { return std::min(e.max, std::max(e.min, s)); };
+  auto solve = [&](int j, const Eigen::VectorXd& w, Eigen::Vector2d start) {
+    Eigen::MatrixXd M(A.rows(), 2);
+    M.col(0) = A.col(i1);
+    M.col(1) = A.col(j);
+    Eigen::Vector2d s = start + M.colPivHouseholderQr().solve(w);
+    return Eigen::Vector2d(clamp(s[0], first), clamp(s[1], setup_.effects[j]));
+  };
+  int best_j = -1;
+  double best_lin = 1e300;
+  Eigen::Vector2d s_lin;
+  for (const auto& c : res.candidates) {
+    const int j = column(c.name);
+    if (j == i1 || c.signature_snr < setup_.search.signature_snr_min) continue;
+    Eigen::Vector2d s = solve(j, w0, Eigen::Vector2d::Zero());
+    // the second strength must stand out of packing scatter as a single effect's must
+    if (std::abs(s[1]) <= zs * std::max(c.s_pack, c.s_std)) continue;
+    Eigen::MatrixXd M(A.rows(), 2);
+    M.col(0) = A.col(i1);
+    M.col(1) = A.col(j);
+    const double chi2_lin = (w0 - M * s).squaredNorm();
+    if (chi2_lin < best_lin) { best_lin = chi2_lin; best_j = j; s_lin = s; }
+  }
+  if (best_j < 0) {
+    res.pair_message = "no second candidate stands out of its packing scatter jointly with " + first.name;
+    return;
+  }
+  const EffectSpec& second = setup_.effects[best_j];
+  res.pair_tried = second.name;
+  const Eigen::VectorXd d = cmp_->data_vector();
+  Eigen::Vector2d s = s_lin, s_best = s_lin;
+  double chi2_best = 1e300;
+  Prediction p_best;
+  for (int it = 0; it <= setup_.search.max_fit_runs; ++it) {
+    std::fprintf(stderr, "closure: pair %s = %g, %s = %g\n", first.var.c_str(), s[0], second.var.c_str(), s[1]);
+    Prediction p = predict({{first.var, s[0]}, {second.var, s[1]}});
+    const double c2 = chi2(p);
+    res.pair_points.push_back({s[0], s[1], c2});
+    if (c2 < chi2_best) { chi2_best = c2; s_best = s; p_best = p; }
+    // chord step from the best point: the linearised signatures applied to its real residual
+    Eigen::Vector2d next = solve(best_j, whiten(d - p_best.mean), s_best);
+    bool seen = false;
+    for (const auto& q : res.pair_points)
+      seen |= std::abs(q.s1 - next[0]) <= setup_.search.fit_tol * std::max(std::abs(s_best[0]), 1e-12) &&
+              std::abs(q.s2 - next[1]) <= setup_.search.fit_tol * std::max(std::abs(s_best[1]), 1e-12);
+    if (seen) break;
+    s = next;
+  }
+  if (res.chi2_after - chi2_best <= pen) {
+    res.pair_message = first.name + " with " + second.name + " (chi2 " + format_number(chi2_best) +
+                       ") does not beat " + first.name + " alone (chi2 " + format_number(res.chi2_after) +
+                       ") by more than the penalty " + format_number(pen) + " of one more strength: not added";
+    return;
+  }
+  res.pair_message = first.name + " with " + second.name + ": chi2 " + format_number(res.chi2_after) + " -> " +
+                     format_number(chi2_best) + ", more than the penalty " + format_number(pen) +
+                     " of one more strength: both added";
+  res.best = first.name + "+" + second.name;
+  res.s_fit = s_best[0];
+  res.added = {{first.name, first.var, first.unit, s_best[0]}, {second.name, second.var, second.unit, s_best[1]}};
+  res.after = p_best;
+  res.chi2_after = chi2_best;
+  res.residual_after = d - p_best.mean;
+}
+
 double ClosureAnalysis::penalty() const {
   // one extra parameter: AIC adds 2, BIC adds ln(n); and choosing one of M candidates (a prior 1/M on each,
   // against 1 for "no effect") adds 2 ln M, so that trying more candidates does not make a false find likelier
@@ -272,8 +351,11 @@ ClosureResult ClosureAnalysis::run() {
   for (const auto& e : setup_.effects) if (e.name == best.name) ef = &e;
   std::vector<FitPoint> pts = cand_pts.at(best.name);
   std::map<double, Prediction> preds = cand_preds.at(best.name);
-  // parabolas through the three best real chi2 values, within the effect's range
-  for (int it = 0; it < setup_.search.max_fit_runs && pts.size() >= 3; ++it) {
+  // parabolas through the three best real chi2 values, within the effect's range; the vertex of the last one is run
+  // even when it is within fit_tol of a point already run if the residual is still above noise: a second effect
+  // is only tried against the single one at its real best (with max_effects 2)
+  bool polish = false;
+  for (int it = 0; it < setup_.search.max_fit_runs + 1 && pts.size() >= 3; ++it) {
     std::vector<FitPoint> q = pts;
     std::sort(q.begin(), q.end(), [](const FitPoint& a, const FitPoint& b) { return a.chi2 < b.chi2; });
     const double x1 = q[0].s, x2 = q[1].s, x3 = q[2].s, y1 = q[0].chi2, y2 = q[1].chi2, y3 = q[2].chi2;
@@ -287,7 +369,14 @@ ClosureResult ClosureAnalysis::run() {
     bool seen = false;
     for (const auto& p : pts)
       seen |= std::abs(p.s - cand) <= setup_.search.fit_tol * std::max(std::abs(q[0].s), 1e-12);
-    if (seen || cand == 0.0) break;   // converged: the next point is (nearly) one already run
+    if (cand == 0.0 || polish) break;
+    if (seen || it == setup_.search.max_fit_runs) {   // converged (the next point is nearly one already run)
+      const double best_chi2 = q[0].chi2;
+      bool exact = false;
+      for (const auto& p : pts) exact |= std::abs(p.s - cand) <= 1e-9 * std::max(std::abs(cand), 1e-12);
+      if (best_chi2 <= res.noise_limit || exact || setup_.effects.size() < 2 || setup_.search.max_effects < 2) break;
+      polish = true;
+    }
     std::fprintf(stderr, "closure: fit %s = %g\n", best.var.c_str(), cand);
     Prediction p = predict({{best.var, cand}});
     pts.push_back({cand, chi2(p)});
@@ -302,14 +391,19 @@ ClosureResult ClosureAnalysis::run() {
   res.chi2_after = bp->chi2;
   res.residual_after = d - res.after.mean;
   res.added = {{best.name, best.var, best.unit, res.s_fit}};
+  res.chi2_single = res.chi2_after;
+  if (res.chi2_after > res.noise_limit && setup_.search.max_effects >= 2) fit_pair(res, A, w0, pen, zs, *ef);
   expected_warnings(res);
+  std::string what = best.name + " at " + format_number(res.s_fit) + " " + best.unit;
+  if (res.added.size() == 2)
+    what += " with " + res.added[1].name + " at " + format_number(res.added[1].strength) + " " + res.added[1].unit;
   if (res.chi2_after <= res.noise_limit) {
     res.verdict = "explained";
-    res.message = best.name + " at " + format_number(res.s_fit) + " " + best.unit +
-                  " brings the residual within data uncertainty and DEM scatter";
+    res.message = what + " bring" + (res.added.size() == 2 ? "" : "s") +
+                  " the residual within data uncertainty and DEM scatter";
   } else {
     res.verdict = "partly_explained";
-    res.message = best.name + " at " + format_number(res.s_fit) + " " + best.unit + " lowers chi2 from " +
+    res.message = what + " lower" + (res.added.size() == 2 ? "" : "s") + " chi2 from " +
                   format_number(res.chi2_before) + " to " + format_number(res.chi2_after) +
                   ", still above the noise level " + format_number(res.noise_limit) + ": the rest is unexplained";
   }

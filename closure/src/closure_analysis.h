@@ -39,6 +39,8 @@ struct Candidate {
 
 struct FitPoint { double s, chi2; };
 
+struct PairPoint { double s1, s2, chi2; };
+
 struct AddedEffect {
   std::string name, var, unit;
   double strength = 0;
@@ -60,6 +62,10 @@ struct ClosureResult {
   std::vector<AddedEffect> added;   // every effect added with its fitted strength (empty if none)
   std::vector<ExpectedWarning> warnings;   // fitted strengths outside their expected range
   std::vector<FitPoint> fit_points; // real-run chi2 along the best candidate's strength
+  std::string pair_tried;           // the second effect tried jointly with the best one ("" if none)
+  std::vector<PairPoint> pair_points;   // its real-run joint fit (strength of the best, of the second, chi2)
+  double chi2_single = 0;           // real-run chi2 of the best single effect (before a pair was accepted)
+  std::string pair_message;         // why the pair was or was not accepted
   double chi2_before = 0, chi2_after = 0;
   int n = 0;                        // compared entries
   double noise_limit = 0;           // chi2 counted as noise: n + z sqrt(2n)
@@ -75,6 +81,8 @@ class ClosureAnalysis {
   ClosureAnalysis(const Setup& setup, const MeasuredData& data, ModelRunner& runner);
   ClosureResult run();
   const Comparison& comparison() const { return *cmp_; }
+  // |L^-1 v|^2 with the noise covariance of the analysis (after run()): the chi2 that a change v of the model adds
+  double whitened_norm2(const Eigen::VectorXd& v) const { return whiten(v).squaredNorm(); }
 
  private:
   Prediction predict(const std::map<std::string, double>& strengths);
@@ -83,6 +91,8 @@ class ClosureAnalysis {
   double chi2(const Prediction& p) const;
   double penalty() const;
   void expected_warnings(ClosureResult& res) const;
+  void fit_pair(ClosureResult& res, const Eigen::MatrixXd& A, const Eigen::VectorXd& w0, double pen, double zs,
+                const EffectSpec& first);
 
   const Setup& setup_;
   const MeasuredData& data_;

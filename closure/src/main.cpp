@@ -1,19 +1,21 @@
 // dspile-closure: closes the loop between a DEM model set-up and measured data (doc/closure.md).
 //
 //   dspile-closure run      --setup FILE [--data CSV] [--out DIR] [--cache DIR] [--jobs N] [--set KEY=VALUE ...]
-//   dspile-closure validate --setup FILE --effect NAME|none|hidden:VAR [--strength S] --seed PRIME
+//   dspile-closure validate --setup FILE --effect NAME[,NAME2]|none|hidden:VAR [--strength S[,S2]] --seed PRIME
 //                           [--noise-seed N] [--grid DX] [--out DIR] [--cache DIR] [--jobs N] [--set KEY=VALUE ...]
 //   dspile-closure check-data --setup FILE [--data CSV]
 //   dspile-closure predict  --setup FILE --report DIR | --baseline [--out DIR] [--cache DIR] [--jobs N] [--set K=V ...]
 //
 // --set KEY=VALUE overrides a model parameter (N, eps_end, erate, ...), search.seeds="a b c",
 // search.max_fit_runs, effects=a,b (keep only these candidates) or lmp=PATH.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -40,7 +42,8 @@ double first_value(const closure::CsvTable& t, const std::string& column) {
 struct Options {
   std::string mode, setup, data, out = "closure_out", cache, effect, report;
   bool out_given = false, baseline = false;
-  double strength = NAN, grid = 0.0;
+  double strength = NAN, grid = 0.0;   // strength: the first of strengths
+  std::vector<double> strengths;       // --strength S or S1,S2 (one per effect of --effect NAME1,NAME2)
   long seed = 0;
   unsigned long noise_seed = 1;
   int jobs = 0;
@@ -52,7 +55,8 @@ struct Options {
   std::fprintf(stderr,
                "ERROR: %s\nusage:\n"
                "  dspile-closure run --setup FILE [--data CSV] [--out DIR] [--cache DIR] [--jobs N] [--set K=V ...]\n"
-               "  dspile-closure validate --setup FILE --effect NAME|none|hidden:VAR [--strength S] --seed PRIME\n"
+               "  dspile-closure validate --setup FILE --effect NAME[,NAME2]|none|hidden:VAR [--strength S[,S2]]\n"
+               "                 --seed PRIME\n"
                "                 [--noise-seed N] [--grid DX] [--out DIR] [--cache DIR] [--jobs N] [--set K=V ...]\n"
                "  dspile-closure check-data --setup FILE [--data CSV]\n"
                "  dspile-closure predict --setup FILE --report DIR | --baseline [--out DIR] [--cache DIR] [--jobs N]\n"
@@ -89,7 +93,13 @@ Options parse(int argc, char** argv) {
     else if (a == "--cache") o.cache = val();
     else if (a == "--jobs") o.jobs = static_cast<int>(parse_double(a, val()));
     else if (a == "--effect") o.effect = val();
-    else if (a == "--strength") o.strength = parse_double(a, val());
+    else if (a == "--strength") {
+      std::string list = val(), item;
+      std::istringstream ls(list);
+      while (std::getline(ls, item, ',')) o.strengths.push_back(parse_double(a, item));
+      if (o.strengths.empty()) usage("--strength needs a number (or S1,S2 for --effect NAME1,NAME2)");
+      o.strength = o.strengths.front();
+    }
     else if (a == "--seed") o.seed = static_cast<long>(parse_double(a, val()));
     else if (a == "--noise-seed") o.noise_seed = static_cast<unsigned long>(parse_double(a, val()));
     else if (a == "--grid") o.grid = parse_double(a, val());
@@ -252,7 +262,9 @@ int run_mode(const Options& o) {
   std::string analysed_file = data_file;
   bool validation = o.mode == "validate";
   std::string truth_effect, truth_var;
+  std::vector<std::string> truth_names;   // the catalog effects of the truth
   double truth_porosity = NAN, baseline_porosity = NAN;
+  CsvTable truth_table, baseline_table;   // validate: the truth run and the baseline on the same packing seed
   if (validation) {
     if (o.effect.empty()) usage("validate needs --effect NAME|none|hidden:VAR");
     if (!is_prime(o.seed) || o.seed <= 10000) usage("--seed must be a prime > 10000 (an unseen packing)");
@@ -270,14 +282,27 @@ int run_mode(const Options& o) {
       if (std::isnan(o.strength)) usage("--effect hidden:VAR needs --strength");
       strengths[truth_var] = o.strength;
     } else {
-      for (const auto& ef : setup.effects) if (ef.name == o.effect) truth_var = ef.var;
-      if (truth_var.empty()) usage("--effect '" + o.effect + "' is not in the catalog, 'none' or 'hidden:VAR'");
-      if (std::isnan(o.strength) || o.strength == 0.0) usage("--effect " + o.effect + " needs a non-zero --strength");
+      // one catalog effect, or several at once (NAME1,NAME2 with --strength S1,S2)
+      std::istringstream es(o.effect);
+      std::string name;
+      while (std::getline(es, name, ',')) truth_names.push_back(name);
+      if (o.strengths.size() != truth_names.size())
+        usage("--effect " + o.effect + " needs " + std::to_string(truth_names.size()) + " non-zero strength(s) in "
+              "--strength (comma separated, in the same order)");
+      for (size_t i = 0; i < truth_names.size(); ++i) {
+        std::string var;
+        for (const auto& ef : setup.effects) if (ef.name == truth_names[i]) var = ef.var;
+        if (var.empty()) usage("--effect '" + truth_names[i] + "' is not in the catalog, 'none' or 'hidden:VAR'");
+        if (o.strengths[i] == 0.0) usage("--effect " + truth_names[i] + " needs a non-zero --strength");
+        if (strengths.count(var)) usage("--effect " + o.effect + ": '" + truth_names[i] + "' given twice");
+        strengths[var] = o.strengths[i];
+        truth_var += (i ? "," : "") + var;
+      }
       truth_effect = o.effect;
-      strengths[truth_var] = o.strength;
     }
     std::fprintf(stderr, "validate: synthetic data from packing %ld with %s\n", o.seed, truth_effect.c_str());
     auto truth_run = runner.run({runner.request(o.seed, strengths)});
+    truth_table = truth_run[0].table;
     make_folder(o.out);
     analysed_file = o.out + "/synthetic_data.csv";
     SyntheticSpec spec;
@@ -290,10 +315,11 @@ int run_mode(const Options& o) {
     // seed (no effect). An effect that acts while the packing is made shows here (model_runner.cpp:
     // preparation_of); NaN if the model's output has no porosity column.
     auto baseline_run = runner.run({runner.request(o.seed, {})});
+    baseline_table = baseline_run[0].table;
     truth_porosity = first_value(truth_run[0].table, "porosity");
     baseline_porosity = first_value(baseline_run[0].table, "porosity");
     write_json(o.out + "/truth.json", Json{{"effect", truth_effect}, {"var", truth_var},
-                                           {"strength", number_or_null(o.strength)}, {"seed", o.seed},
+                                           {"strength", number_or_null(o.strength)}, {"strengths", o.strengths}, {"seed", o.seed},
                                            {"noise_seed", o.noise_seed},
                                            {"truth_porosity", number_or_null(truth_porosity)},
                                            {"baseline_porosity", number_or_null(baseline_porosity)}});
@@ -308,8 +334,10 @@ int run_mode(const Options& o) {
   bool passed = true;
   if (validation) {
     Json checks = Json::array();
+    std::string strengths_text;
+    for (double v : o.strengths) strengths_text += (strengths_text.empty() ? "" : ",") + format_number(v);
     std::string md = "## Validation\n\ntruth: " + truth_effect +
-                     (truth_var.empty() ? "" : " (" + truth_var + " = " + format_number(o.strength) + ")") +
+                     (truth_var.empty() ? "" : " (" + truth_var + " = " + strengths_text + ")") +
                      ", packing " + std::to_string(o.seed) + " (unseen); porosity at the start: truth run " +
                      format_number(truth_porosity) + ", baseline on the same packing seed " +
                      format_number(baseline_porosity) + "\n\n";
@@ -318,17 +346,47 @@ int run_mode(const Options& o) {
       md += "- " + name + ": " + (ok ? "PASS" : "FAIL") + " (" + detail + ")\n";
       passed = passed && ok;
     };
-    double rel_err = NAN;
+    double rel_err = NAN, chi2_change = NAN, detectable_limit = NAN;
     if (truth_effect == "none") {
       check("no effect added", res.best.empty(), "verdict " + res.verdict + ", added '" + res.best + "'");
     } else if (truth_effect.rfind("hidden:", 0) == 0) {
-      check("ends unexplained", res.verdict == "unexplained" || res.verdict == "partly_explained",
-            "verdict " + res.verdict + (res.best.empty() ? "" : ", best candidate " + res.best));
+      // Detectable at this size? The hidden effect's change of the model on the data's packing (truth run minus
+      // the baseline on the same packing seed: no packing scatter in it), whitened with the analysis' noise
+      // covariance (data uncertainty and the DEM scatter of an unseen packing), adds |change|^2 to the expected
+      // chi2 of the data against the baseline (n). The analysis counts chi2 up to n + z sqrt(2n) as noise, so a
+      // change with |change|^2 <= z sqrt(2n) leaves data that are expected within noise: not detectable with
+      // these packings and uncertainties, and not counted as a pass or a failure.
+      const auto& cmp = analysis.comparison();
+      chi2_change = analysis.whitened_norm2(cmp.model_vector(truth_table) - cmp.model_vector(baseline_table));
+      detectable_limit = setup.search.noise_z * std::sqrt(2.0 * res.n);
+      const std::string size = "the hidden change adds chi2 " + format_number(chi2_change) + " against the "
+                               "detectable size " + format_number(detectable_limit) + " (z sqrt(2n))";
+      if (chi2_change <= detectable_limit) {
+        checks.push_back({{"check", "ends unexplained"}, {"passed", nullptr}, {"status", "not_detectable"},
+                          {"detail", size + "; verdict " + res.verdict}});
+        md += "- ends unexplained: NOT DETECTABLE at this size, not counted (" + size + "; verdict " + res.verdict +
+              ")\n";
+      } else {
+        check("ends unexplained", res.verdict == "unexplained" || res.verdict == "partly_explained",
+              "verdict " + res.verdict + (res.best.empty() ? "" : ", best candidate " + res.best) + "; " + size);
+      }
     } else {
-      check("right effect named", res.best == truth_effect, "named '" + res.best + "'");
-      rel_err = res.best == truth_effect ? std::abs(res.s_fit - o.strength) / std::abs(o.strength) : NAN;
-      check("strength within 25 %", res.best == truth_effect && rel_err <= 0.25,
-            "fitted " + format_number(res.s_fit) + " vs " + format_number(o.strength));
+      std::vector<std::string> named, want = truth_names;
+      for (const auto& a : res.added) named.push_back(a.name);
+      std::sort(named.begin(), named.end());
+      std::sort(want.begin(), want.end());
+      const bool right = named == want;
+      check(truth_names.size() == 1 ? "right effect named" : "right effects named", right, "named '" + res.best + "'");
+      std::string detail;
+      rel_err = right ? 0.0 : NAN;   // the largest relative error of the strengths
+      for (size_t i = 0; i < truth_names.size(); ++i)
+        for (const auto& a : res.added)
+          if (a.name == truth_names[i]) {
+            rel_err = std::max(rel_err, std::abs(a.strength - o.strengths[i]) / std::abs(o.strengths[i]));
+            detail += (detail.empty() ? "" : "; ") + a.name + " fitted " + format_number(a.strength) + " vs " +
+                      format_number(o.strengths[i]);
+          }
+      check("strength within 25 %", right && rel_err <= 0.25, detail.empty() ? "fitted nothing" : detail);
       check("weighted error at least halved", res.chi2_after <= 0.5 * res.chi2_before,
             "chi2 " + format_number(res.chi2_before) + " -> " + format_number(res.chi2_after));
     }
@@ -336,7 +394,11 @@ int run_mode(const Options& o) {
                                {"truth_porosity", number_or_null(truth_porosity)},
                                {"baseline_porosity", number_or_null(baseline_porosity)},
                                {"truth_strength", number_or_null(o.strength)}, {"seed", o.seed},
-                               {"strength_rel_error", number_or_null(rel_err)}, {"checks", checks},
+                               {"strength_rel_error", number_or_null(rel_err)},
+                               {"chi2_hidden_change", number_or_null(chi2_change)},
+                               {"detectable_limit_chi2", number_or_null(detectable_limit)},
+                               {"detectable", std::isnan(chi2_change) ? Json(nullptr) : Json(chi2_change > detectable_limit)},
+                               {"checks", checks},
                                {"passed", passed}};
     ctx.extra_markdown = md + "\n**validation " + (passed ? "PASSED" : "FAILED") + "**\n";
   }

@@ -112,6 +112,13 @@ void write_report(const std::string& out_dir, const Setup& setup, const Measured
   j["effects_added"] = Json::array();
   for (const auto& a : r.added)
     j["effects_added"].push_back({{"name", a.name}, {"var", a.var}, {"unit", a.unit}, {"strength", jnum(a.strength)}});
+  j["max_effects"] = setup.search.max_effects;
+  j["chi2_single_effect"] = r.best.empty() ? Json(nullptr) : jnum(r.chi2_single);
+  j["pair_tried"] = r.pair_tried;
+  j["pair_message"] = r.pair_message;
+  j["pair_points"] = Json::array();
+  for (const auto& p : r.pair_points)
+    j["pair_points"].push_back({{"strength_1", jnum(p.s1)}, {"strength_2", jnum(p.s2)}, {"chi2", jnum(p.chi2)}});
   j["warnings"] = Json::array();
   for (const auto& w : r.warnings)
     j["warnings"].push_back({{"effect", w.effect}, {"strength", jnum(w.strength)},
@@ -176,6 +183,11 @@ void write_report(const std::string& out_dir, const Setup& setup, const Measured
   if (!r.fit_points.empty()) {
     m << "\n## Real-run fit of " << r.candidates.front().name << "\n\n| strength | chi2 |\n|---|---|\n";
     for (const auto& p : r.fit_points) m << "| " << num(p.s) << " | " << num(p.chi2) << " |\n";
+  }
+  if (!r.pair_points.empty()) {
+    m << "\n## Joint fit of " << r.candidates.front().name << " with " << r.pair_tried << "\n\n" << r.pair_message
+      << "\n\n| strength " << r.candidates.front().name << " | strength " << r.pair_tried << " | chi2 |\n|---|---|---|\n";
+    for (const auto& p : r.pair_points) m << "| " << num(p.s1) << " | " << num(p.s2) << " | " << num(p.chi2) << " |\n";
   }
   m << "\n## Error before and after\n\n| quantity | n | weighted RMS before | weighted RMS after | data | model before |"
        " model after | sigma |\n|---|---|---|---|---|---|---|---|\n";

@@ -257,7 +257,8 @@ Setup load_setup(const std::string& path, const std::map<std::string, std::strin
       st.effects.push_back(ef);
     } else if (s.type == "search") {
       check_keys(c, s, {"seeds", "max_fit_runs", "fit_tol", "noise_z", "criterion", "scatter_window", "shrinkage", "strength_z",
-                        "signature_snr_min"}, {"seeds"});
+                        "signature_snr_min", "max_effects"}, {"seeds"});
+      if (s.values.count("max_effects")) st.search.max_effects = to_int(c, s, "max_effects", 1, 2);
       std::istringstream ss(get(s, "seeds"));
       long sd;
       while (ss >> sd) st.search.seeds.push_back(sd);
@@ -303,6 +304,10 @@ Setup load_setup(const std::string& path, const std::map<std::string, std::strin
       if (st.search.seeds.size() < 2) throw ClosureError("--set search.seeds: needs at least two seeds");
     } else if (kv.first == "search.shrinkage") {
       st.search.shrinkage = std::atof(kv.second.c_str());
+    } else if (kv.first == "search.max_effects") {
+      if (kv.second != "1" && kv.second != "2")
+        throw ClosureError("--set search.max_effects=" + kv.second + ": allowed: 1 (one effect) or 2 (a pair)");
+      st.search.max_effects = std::atoi(kv.second.c_str());
     } else if (kv.first == "search.max_fit_runs") {
       st.search.max_fit_runs = std::atoi(kv.second.c_str());
     } else if (kv.first == "effects") {
@@ -325,7 +330,7 @@ Setup load_setup(const std::string& path, const std::map<std::string, std::strin
         for (const auto& p : st.params) list += " " + p.first;
         throw ClosureError("--set " + kv.first + "=" + kv.second + ": '" + kv.first + "' is not a [params] key of " +
                            path + "; allowed: [params] keys (" + list.substr(list.empty() ? 0 : 1) +
-                           "), search.seeds, search.max_fit_runs, search.shrinkage, effects, lmp");
+                           "), search.seeds, search.max_fit_runs, search.max_effects, search.shrinkage, effects, lmp");
       }
       st.params[kv.first] = kv.second;
     }

@@ -68,6 +68,8 @@ struct SearchSpec {
   double signature_snr_min = 3.0; // a signature hardly above its packing noise explains nothing
   double strength_z = 2.0;        // an effect needs |strength| > strength_z x its packing-equivalent strength
   double shrinkage = 0.5;         // weight of the smoothed diagonal in the DEM covariance (rest: sample cov.)
+  int max_effects = 1;            // 2: a pair fitted jointly when the best single effect leaves the residual above
+                                  // noise (off by default: doc/closure.md, a false second effect on the fake model)
 };
 
 struct Setup {

@@ -55,6 +55,12 @@ def main():
                   os.path.join(tmp, 'hidden'))
     check('out-of-catalog effect ends unexplained', r.returncode == 0 and rep and rep['validation']['passed'],
           rep and 'verdict %s, best %s' % (rep['verdict'], rep['candidates'][0]['name']) or r.stderr[-500:], show=True)
+    v = rep and rep['validation']
+    check('out-of-catalog effect kn/ks x1.6: detectable at this size (counted)',
+          v and v['detectable'] is True and v['chi2_hidden_change'] > v['detectable_limit_chi2'] and
+          [c['passed'] for c in v['checks']] == [True],
+          v and 'hidden change chi2 %.4g, detectable size %.4g' % (v['chi2_hidden_change'], v['detectable_limit_chi2'])
+          or '', show=True)
     # a residual within noise gets no effect, even where a candidate would lower the criterion: packing 10141 with
     # a small out-of-catalog change (kn/ks x 1.03) is within noise; the code before issue 14 added loading_rate there
     r, rep = tool(base + ['--effect', 'hidden:eff_xkratio', '--strength', '0.03', '--seed', '10141'],
@@ -65,6 +71,33 @@ def main():
           rep and 'chi2 %.4g, noise level %.4g, best dBIC %.3g (%s), added %r, verdict %s' % (
               rep['chi2_before'], rep['noise_limit_chi2'], rep['candidates'][0]['delta_BIC'],
               rep['candidates'][0]['name'], rep['effect_added'], rep['verdict']) or r.stderr[-500:], show=True)
+    # that hidden change is smaller than what the packing scatter and the data's uncertainty let through: reported
+    # as not detectable, neither pass nor failure (the code before issue 14 counted it as a failed validation)
+    v = rep and rep['validation']
+    check('hidden kn/ks x1.03 (change below the detectable size): reported not detectable, not counted',
+          r.returncode == 0 and v and v['passed'] and v['detectable'] is False and
+          v['chi2_hidden_change'] <= v['detectable_limit_chi2'] and
+          [(c['passed'], c.get('status')) for c in v['checks']] == [(None, 'not_detectable')] and
+          'NOT DETECTABLE' in open(os.path.join(tmp, 'within_noise', 'closure_report.md')).read(),
+          v and 'hidden change chi2 %.4g, detectable size %.4g, exit %d' % (
+              v['chi2_hidden_change'], v['detectable_limit_chi2'], r.returncode) or r.stderr[-500:], show=True)
+    # two catalog effects at once (shape 0.1 and stiffness 1.0 on packing 10069): with search.max_effects 2 the pair
+    # is named and both strengths recovered; with one effect (the default) the same data end partly explained
+    pair = base + ['--effect', 'shape_rolling,contact_stiffness', '--strength', '0.1,1.0', '--seed', '10069',
+                   '--noise-seed', '5']
+    r, rep = tool(pair + ['--set', 'search.max_effects=2'], os.path.join(tmp, 'pair'))
+    v = rep and rep['validation']
+    check('two effects at once (shape 0.1, stiffness 1.0) recovered as that pair with max_effects 2',
+          r.returncode == 0 and v and v['passed'] and
+          sorted(e['name'] for e in rep['effects_added']) == ['contact_stiffness', 'shape_rolling'],
+          rep and 'added %s, chi2 %.4g -> single %.4g -> pair %.4g' % (
+              ', '.join('%s %.4g' % (e['name'], e['strength']) for e in rep['effects_added']), rep['chi2_before'],
+              rep['chi2_single_effect'], rep['chi2_after']) or r.stderr[-500:], show=True)
+    r, rep = tool(pair, os.path.join(tmp, 'pair_single'))
+    check('the same data with one effect only: one effect added, the rest unexplained',
+          rep and len(rep['effects_added']) == 1 and rep['verdict'] == 'partly_explained' and rep['pair_points'] == [],
+          rep and 'added %s, verdict %s, chi2 %.4g' % (rep['effect_added'], rep['verdict'], rep['chi2_after'])
+          or r.stderr[-500:], show=True)
     check('figure written', os.path.getsize(os.path.join(tmp, 'hidden', 'closure.png')) > 10000)
 
     # a hidden variable that acts while the packing is made (the preparation friction) must reach the truth run's
