@@ -3,6 +3,7 @@
 // fit of the best candidate's strength, error after, verdict.
 #pragma once
 #include <Eigen/Dense>
+#include <cmath>
 #include <map>
 #include <memory>
 #include <string>
@@ -38,12 +39,33 @@ struct Candidate {
 
 struct FitPoint { double s, chi2; };
 
+struct PairPoint { double s1, s2, chi2; };
+
+struct AddedEffect {
+  std::string name, var, unit;
+  double strength = 0;
+};
+
+// A fitted strength outside the effect's physically expected range for the data's specimen (expected_min/max)
+struct ExpectedWarning {
+  std::string effect;
+  double strength = 0, expected_min = NAN, expected_max = NAN;
+  std::string source;   // expected_source: why that range is expected
+  std::string text;     // the sentence of the report
+};
+
 struct ClosureResult {
   std::string verdict;              // explained / partly_explained / unexplained / no_effect_needed
   std::string message;
   std::string best;                 // the effect added ("" if none)
   double s_fit = 0;
+  std::vector<AddedEffect> added;   // every effect added with its fitted strength (empty if none)
+  std::vector<ExpectedWarning> warnings;   // fitted strengths outside their expected range
   std::vector<FitPoint> fit_points; // real-run chi2 along the best candidate's strength
+  std::string pair_tried;           // the second effect tried jointly with the best one ("" if none)
+  std::vector<PairPoint> pair_points;   // its real-run joint fit (strength of the best, of the second, chi2)
+  double chi2_single = 0;           // real-run chi2 of the best single effect (before a pair was accepted)
+  std::string pair_message;         // why the pair was or was not accepted
   double chi2_before = 0, chi2_after = 0;
   int n = 0;                        // compared entries
   double noise_limit = 0;           // chi2 counted as noise: n + z sqrt(2n)
@@ -59,6 +81,8 @@ class ClosureAnalysis {
   ClosureAnalysis(const Setup& setup, const MeasuredData& data, ModelRunner& runner);
   ClosureResult run();
   const Comparison& comparison() const { return *cmp_; }
+  // |L^-1 v|^2 with the noise covariance of the analysis (after run()): the chi2 that a change v of the model adds
+  double whitened_norm2(const Eigen::VectorXd& v) const { return whiten(v).squaredNorm(); }
 
  private:
   Prediction predict(const std::map<std::string, double>& strengths);
@@ -66,6 +90,9 @@ class ClosureAnalysis {
   Eigen::VectorXd whiten(const Eigen::VectorXd& v) const;
   double chi2(const Prediction& p) const;
   double penalty() const;
+  void expected_warnings(ClosureResult& res) const;
+  void fit_pair(ClosureResult& res, const Eigen::MatrixXd& A, const Eigen::VectorXd& w0, double pen, double zs,
+                const EffectSpec& first);
 
   const Setup& setup_;
   const MeasuredData& data_;

@@ -226,7 +226,8 @@ Setup load_setup(const std::string& path, const std::map<std::string, std::strin
       fe.unit = get(s, "unit");
       st.features.push_back(fe);
     } else if (s.type == "effect") {
-      check_keys(c, s, {"var", "probe", "min", "max", "unit", "physics"}, {"var", "probe"});
+      check_keys(c, s, {"var", "probe", "min", "max", "unit", "physics", "stage", "expected_min", "expected_max",
+                        "expected_source"}, {"var", "probe"});
       EffectSpec ef;
       ef.name = s.name;
       ef.var = get(s, "var");
@@ -238,10 +239,26 @@ Setup load_setup(const std::string& path, const std::map<std::string, std::strin
                            "] probe must be non-zero and inside [min, max]");
       ef.unit = get(s, "unit");
       ef.physics = get(s, "physics");
+      if (s.values.count("expected_min")) ef.expected_min = to_finite(c, s, "expected_min", -INFINITY);
+      if (s.values.count("expected_max")) ef.expected_max = to_finite(c, s, "expected_max", -INFINITY);
+      ef.expected_source = get(s, "expected_source");
+      if ((s.values.count("expected_min") || s.values.count("expected_max")) && ef.expected_source.empty())
+        throw ClosureError(where(c, s.line) + ": [effect " + s.name + "] expected_min / expected_max need "
+                           "expected_source (why that strength is expected: it is the warning's reason)");
+      if (ef.expected_min > ef.expected_max)
+        throw ClosureError(where(c, s.value_line.at("expected_min")) + ": [effect " + s.name + "] expected_min = " +
+                           s.values.at("expected_min") + " is above expected_max = " + s.values.at("expected_max") +
+                           "; allowed: expected_min <= expected_max");
+      ef.stage = get(s, "stage", "shear");
+      if (ef.stage != "shear" && ef.stage != "preparation")
+        throw ClosureError(where(c, s.value_line.at("stage")) + ": [effect " + s.name + "] stage = '" + ef.stage +
+                           "' is not allowed: shear (acts after the preparation, the default) or preparation (acts "
+                           "while the packing is made)");
       st.effects.push_back(ef);
     } else if (s.type == "search") {
       check_keys(c, s, {"seeds", "max_fit_runs", "fit_tol", "noise_z", "criterion", "scatter_window", "shrinkage", "strength_z",
-                        "signature_snr_min"}, {"seeds"});
+                        "signature_snr_min", "max_effects"}, {"seeds"});
+      if (s.values.count("max_effects")) st.search.max_effects = to_int(c, s, "max_effects", 1, 2);
       std::istringstream ss(get(s, "seeds"));
       long sd;
       while (ss >> sd) st.search.seeds.push_back(sd);
@@ -287,6 +304,10 @@ Setup load_setup(const std::string& path, const std::map<std::string, std::strin
       if (st.search.seeds.size() < 2) throw ClosureError("--set search.seeds: needs at least two seeds");
     } else if (kv.first == "search.shrinkage") {
       st.search.shrinkage = std::atof(kv.second.c_str());
+    } else if (kv.first == "search.max_effects") {
+      if (kv.second != "1" && kv.second != "2")
+        throw ClosureError("--set search.max_effects=" + kv.second + ": allowed: 1 (one effect) or 2 (a pair)");
+      st.search.max_effects = std::atoi(kv.second.c_str());
     } else if (kv.first == "search.max_fit_runs") {
       st.search.max_fit_runs = std::atoi(kv.second.c_str());
     } else if (kv.first == "effects") {
@@ -302,7 +323,16 @@ Setup load_setup(const std::string& path, const std::map<std::string, std::strin
     } else if (kv.first.rfind("lmp", 0) == 0 && kv.first == "lmp") {
       st.lmp_binary = kv.second;
     } else {
-      st.params[kv.first] = kv.second;   // a model parameter (run size N, eps_end, erate, ...)
+      // a model parameter (run size N, eps_end, erate, p_conf, ...): only a [params] key reaches the command, so
+      // any other name would be ignored silently
+      if (!st.params.count(kv.first)) {
+        std::string list;
+        for (const auto& p : st.params) list += " " + p.first;
+        throw ClosureError("--set " + kv.first + "=" + kv.second + ": '" + kv.first + "' is not a [params] key of " +
+                           path + "; allowed: [params] keys (" + list.substr(list.empty() ? 0 : 1) +
+                           "), search.seeds, search.max_fit_runs, search.max_effects, search.shrinkage, effects, lmp");
+      }
+      st.params[kv.first] = kv.second;
     }
   }
   return st;

@@ -3,6 +3,7 @@
 // measured columns (channels), which scalar features are compared, and the catalog of candidate effects.
 // See doc/closure.md for every key.
 #pragma once
+#include <cmath>
 #include <map>
 #include <string>
 #include <vector>
@@ -47,6 +48,14 @@ struct EffectSpec {
   double min = 0.0, max = 1e300;  // physical range of the strength
   std::string unit;
   std::string physics;      // one line; the full text is in doc/closure.md
+  // "shear" (default): acts after the preparation, so all strengths share a seed's packing; "preparation": acts
+  // while the packing is made (e.g. the initial density), so its variable goes to the preparation run
+  // (ModelRunner::preparation_of) and each strength gets its own packings
+  std::string stage = "shear";
+  // physically expected strength for the data's specimen (optional; NaN = not given) and why: a fit outside it
+  // gets a warning in the report (ClosureResult::warnings)
+  double expected_min = NAN, expected_max = NAN;
+  std::string expected_source;
 };
 
 struct SearchSpec {
@@ -59,6 +68,8 @@ struct SearchSpec {
   double signature_snr_min = 3.0; // a signature hardly above its packing noise explains nothing
   double strength_z = 2.0;        // an effect needs |strength| > strength_z x its packing-equivalent strength
   double shrinkage = 0.5;         // weight of the smoothed diagonal in the DEM covariance (rest: sample cov.)
+  int max_effects = 1;            // 2: a pair fitted jointly when the best single effect leaves the residual above
+                                  // noise (off by default: doc/closure.md, a false second effect on the fake model)
 };
 
 struct Setup {
