@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Contact-kernel benchmark (goal: rrlinear at least as fast as LIGGGHTS' built-in law): particle-steps per second of
-# dspile's rrlinear + damping/local against LIGGGHTS' hooke/stiffness + epsd2 + fix viscous, on the same dense
-# periodic packing (the triaxial specimen at 50 kPa), same steps, in the same run. Prints a table and appends it to
-# bench/results.md with the machine and date.
+# Contact-kernel benchmark (goal: rrlinear at least as fast as the fastest peer): particle-steps per second of
+# dspile's rrlinear + damping/local against LIGGGHTS' hooke/stiffness + epsd2 + fix viscous and against Debian's
+# LAMMPS (/usr/bin/lmp, pair_style granular hooke + linear_history + rolling sds + fix viscous, bench/in.kernel_lammps)
+# on the same dense periodic packing (the triaxial specimen at 50 kPa), same steps, ranks, dt and skin, in the same
+# run. Prints a table and appends it to bench/results.md with the machine and date.
 # usage: bench/contact_kernel.sh [N particles (8000)] [steps (20000)] [ranks (2)]
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -16,29 +17,54 @@ cd "$here"
 mpirun -np "$np" "$lmp" -in "$top/inputs/in.density" -var inputs "$top/inputs" -var out "$work" -var N "$N" \
   -var fric_prep 0.1 -var packing_out "$work/kernel_packing.data" -log "$work/log.prepare" > /dev/null
 grep "^density test" "$work/log.prepare"
+python3 "$here/liggghts_to_lammps_data.py" "$work/kernel_packing.data" "$work/kernel_packing.lammps.data"
+peer=/usr/bin/lmp   # Debian's lammps package (scripts/install-deps.sh)
+export OMP_NUM_THREADS=1   # Debian's LAMMPS is built with OpenMP; one thread per rank as the others
 loop_time() { grep -m1 "^Loop time" "$1" | awk '{print $4}'; }
 contacts() { grep -m1 "^Total # of neighbors" "$1" | awk '{print $6}'; }
 declare -A t
-for law in builtin rrlinear builtin rrlinear; do   # alternate, twice, so a busy moment hits both alike
-  mpirun -np "$np" "$lmp" -in in.kernel_run -var law $law -var steps "$steps" -var out "$work" \
-    -log "$work/log.$law" > /dev/null
+for law in builtin rrlinear lammps builtin rrlinear lammps; do   # alternate, twice: a busy moment hits all alike
+  if [[ $law == lammps ]]; then
+    mpirun -np "$np" "$peer" -in in.kernel_lammps -var steps "$steps" -var out "$work" -log "$work/log.$law" > /dev/null
+  else
+    mpirun -np "$np" "$lmp" -in in.kernel_run -var law $law -var steps "$steps" -var out "$work" \
+      -log "$work/log.$law" > /dev/null
+  fi
   t[$law]="${t[$law]:-} $(loop_time "$work/log.$law")"
   cp "$work/log.$law" "$work/last.$law"
 done
 best() { tr ' ' '\n' <<<"$1" | grep . | sort -g | head -1; }
-tb=$(best "${t[builtin]}"); tr=$(best "${t[rrlinear]}")
-pps_b=$(python3 -c "print(f'{$N*$steps/$tb:.4g}')"); pps_r=$(python3 -c "print(f'{$N*$steps/$tr:.4g}')")
-ratio=$(python3 -c "print(f'{$tb/$tr:.3f}')")
+tb=$(best "${t[builtin]}"); tr=$(best "${t[rrlinear]}"); tl=$(best "${t[lammps]}")
+pps() { python3 -c "print(f'{$N*$steps/$1:.4g}')"; }
+pps_b=$(pps "$tb"); pps_r=$(pps "$tr"); pps_l=$(pps "$tl")
+ratio=$(python3 -c "print(f'{$tb/$tr:.3f}')"); ratio_l=$(python3 -c "print(f'{$tl/$tr:.3f}')")
+ratio_f=$(python3 -c "print(f'{min($tb,$tl)/$tr:.3f}')")
+fastest=$(python3 -c "print('LIGGGHTS builtin' if $tb <= $tl else 'LAMMPS granular')")
+
 breakdown=$(sed -n '/^Pair  *time/,/^Other/p' "$work/last.rrlinear" | sed 's/^/    /')
 machine="$(uname -n), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
 table="### contact kernel, $(date -u +%F) on $machine
-N = $N particles, $steps steps, $np MPI ranks (best of 2 each)
+N = $N particles, $steps steps, $np MPI ranks, dt 2e-6 s, skin 0.13 mm, newton off (best of 2 each, alternated)
 
 | law | loop time [s] | particle-steps/s |
 |---|---|---|
 | LIGGGHTS hooke/stiffness + epsd2 + viscous | $tb | $pps_b |
+| LAMMPS ($(dpkg-query -W -f='${Version}' lammps 2>/dev/null)) granular hooke + linear_history + sds + viscous | $tl | $pps_l |
 | dspile rrlinear + damping/local | $tr | $pps_r |
-| ratio rrlinear / builtin (goal >= 1.0) | | $ratio |
+| ratio rrlinear / LIGGGHTS builtin | | $ratio |
+| ratio rrlinear / LAMMPS granular | | $ratio_l |
+| ratio rrlinear / fastest peer ($fastest) (goal >= 1.0) | | $ratio_f |
+
+what differs between the laws (same packing, friction 0.65, rolling friction 0.2, no contact damping):
+
+| | rrlinear (dspile) | hooke/stiffness + epsd2 (LIGGGHTS) | granular hooke + sds (LAMMPS) |
+|---|---|---|---|
+| kn | per pair from the radii: pi Emod min(R1,R2)^2/(R1+R2), Emod 2.5e7 Pa | one kn = 4.7e4 N/m | one kn = 4.7e4 N/m |
+| ks | kn/kratio, kratio 2 | one kt = 2.35e4 N/m | one kt = 2.35e4 N/m |
+| shear spring turned with the contact | projected | projected | projected and rescaled |
+| rolling stiffness, limit | ks Reff^2, 0.2 Reff Fn | kt Reff^2, 0.2 Reff Fn | k_roll Reff^2 (k_roll = kt), 0.2 Reff Fn |
+| rolling moment turned with the contact | projected and rescaled | kept in global axes | displacement projected and rescaled |
+| damping | local (PFC) 0.5, per atom | fix viscous 1e-3 | fix viscous 1e-3 |
 
 timer breakdown of the rrlinear run:
 $breakdown

@@ -18,6 +18,7 @@ PACKAGES=(
   nlohmann-json3-dev                    # JSON reading and writing in the closure tool (dspile-closure)
   python3-psutil                        # process memory (RSS) of lmp and shellfe in the benchmarks and the soak
   yade                                  # YADE, the DEM peer code the sand behaviour is checked against
+  lammps                                # LAMMPS (/usr/bin/lmp), the peer of the contact-kernel benchmark (bench/contact_kernel.sh)
   clang libclang-rt-14-dev              # libFuzzer builds of the readers (scripts/fuzz.sh); the runtime is only recommended
 )
 missing=()
