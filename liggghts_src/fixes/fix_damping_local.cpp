@@ -34,8 +34,19 @@ using namespace FixConst;
 
 namespace {
 
-// sign(x) with sign(0) = 0: a particle at rest in a component is not damped in it (PFC convention).
-inline double sign_of(double x) { return (x > 0.0) - (x < 0.0); }
+// f - alpha |f| sign(u), sign(0) = 0: a particle at rest in a component is not damped in it (PFC convention).
+// Written as a choice between f - d, f + d and f instead of a product with sign(u) (the same numbers: d * 1, d * -1
+// and d * 0 are exact) because it compiles to compares and blends, without int-to-double conversions, and the
+// flat loops below vectorise (bench/results.md, "contact kernel: instruction counts").
+inline double damped(double f, double u, double alpha) {
+  const double d = alpha * std::fabs(f);
+  return u > 0.0 ? f - d : (u < 0.0 ? f + d : f);
+}
+
+// x[k] = damped(x[k], rate[k]) for k < n, over the flat (contiguous, LAMMPS memory->create) per-atom arrays.
+void damp_all(double *x, const double *rate, int n, double alpha) {
+  for (int k = 0; k < n; k++) x[k] = damped(x[k], rate[k], alpha);
+}
 
 // Parses a floating-point argument completely; returns false on trailing garbage or no number.
 bool parse_double(const char *s, double &out) {
@@ -145,8 +156,17 @@ void FixDampingLocal::apply_damping() {
   double **x = atom->x;
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
+  if (nlocal == 0) return;
   const bool streaming = domain->deform_vremap != 0;
   const int stream_bits = domain->deform_groupbit;
+  // Group all without a streaming field (the usual case): one flat loop over 3 nlocal components, no mask tests.
+  const bool every_atom = groupbit == 1 && !streaming;  // group "all" is group 0
+  const bool do_torque = torque_flag_;
+  if (every_atom) {
+    damp_all(&f[0][0], &v[0][0], 3 * nlocal, alpha_);
+    if (do_torque) damp_all(&atom->torque[0][0], &atom->omega[0][0], 3 * nlocal, alpha_);
+    return;
+  }
   double rate_per_length[3] = {0.0, 0.0, 0.0};
   if (streaming)
     for (int k = 0; k < 3; k++) rate_per_length[k] = domain->h_rate[k] / domain->prd[k];
@@ -155,17 +175,17 @@ void FixDampingLocal::apply_damping() {
     if (streaming && (mask[i] & stream_bits)) {
       for (int k = 0; k < 3; k++) {
         const double u = v[i][k] - domain->h_ratelo[k] - rate_per_length[k] * (x[i][k] - domain->boxlo[k]);
-        f[i][k] -= alpha_ * std::fabs(f[i][k]) * sign_of(u);
+        f[i][k] = damped(f[i][k], u, alpha_);
       }
     } else {
-      for (int k = 0; k < 3; k++) f[i][k] -= alpha_ * std::fabs(f[i][k]) * sign_of(v[i][k]);
+      for (int k = 0; k < 3; k++) f[i][k] = damped(f[i][k], v[i][k], alpha_);
     }
   }
-  if (!torque_flag_) return;
+  if (!do_torque) return;
   double **torque = atom->torque;
   double **omega = atom->omega;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    for (int k = 0; k < 3; k++) torque[i][k] -= alpha_ * std::fabs(torque[i][k]) * sign_of(omega[i][k]);
+    for (int k = 0; k < 3; k++) torque[i][k] = damped(torque[i][k], omega[i][k], alpha_);
   }
 }

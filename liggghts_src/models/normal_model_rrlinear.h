@@ -42,7 +42,7 @@ class NormalModel<RRLINEAR> : public NormalModelBase {
   NormalModel(LAMMPS *lmp, IContactHistorySetup *hsetup, class ContactModelBase *c)
       : NormalModelBase(lmp, hsetup, c),
         emod_(NULL),
-        kratio_(NULL),
+        ks_per_kn_(NULL),
         friction_(NULL),
         beta_n_(NULL),
         beta_s_(NULL) {}
@@ -52,15 +52,17 @@ class NormalModel<RRLINEAR> : public NormalModelBase {
 
   void connectToProperties(PropertyRegistry &registry) {
     using namespace dspile::rrlinear;
-    registry.registerProperty(kEffectiveModulus, &createEffectiveModulus);
-    registry.registerProperty(kStiffnessRatio, &createStiffnessRatio);
+    // emod already divided by the unit factor and 1/kratio, per type pair (rrlinear_material.h): no division
+    // by either per contact.
+    registry.registerProperty(kEmodForce, &createEmodForce);
+    registry.registerProperty(kShearPerNormal, &createShearPerNormal);
     // coefficientFriction is used by `tangential history`; it is read (and checked >= 0) here too because
     // LIGGGHTS' own reader accepts negative values.
     registry.registerProperty(kFriction, &createFriction);
     registry.registerProperty(kNormalDampingRatio, &createNormalDampingRatio);
     registry.registerProperty(kShearDampingRatio, &createShearDampingRatio);
-    registry.connect(kEffectiveModulus, emod_, "model rrlinear");
-    registry.connect(kStiffnessRatio, kratio_, "model rrlinear");
+    registry.connect(kEmodForce, emod_, "model rrlinear");
+    registry.connect(kShearPerNormal, ks_per_kn_, "model rrlinear");
     registry.connect(kFriction, friction_, "model rrlinear");
     registry.connect(kNormalDampingRatio, beta_n_, "model rrlinear");
     registry.connect(kShearDampingRatio, beta_s_, "model rrlinear");
@@ -69,11 +71,12 @@ class NormalModel<RRLINEAR> : public NormalModelBase {
 
   inline double stressStrainExponent() { return 1.; }
 
-  // Normal stiffness of one contact (force/length), deformability method.
-  static inline double normalStiffness(double emod, double radi, double radj, bool is_wall) {
+  // Normal stiffness of one contact (force/length), deformability method; emod in force/area. radsum = radi + radj
+  // (the pair style's sidata.radsum, the same sum).
+  static inline double normalStiffness(double emod, double radi, double radj, double radsum, bool is_wall) {
     if (is_wall) return M_PI * radi * emod;  // rbar = R, L = R
     const double rbar = std::min(radi, radj);
-    return M_PI * rbar * rbar * emod / (radi + radj);
+    return M_PI * rbar * rbar * emod / radsum;
   }
 
   inline void surfacesIntersect(SurfacesIntersectData &sidata, ForceData &i_forces, ForceData &j_forces) {
@@ -81,10 +84,8 @@ class NormalModel<RRLINEAR> : public NormalModelBase {
     const int itype = sidata.itype;
     const int jtype = sidata.jtype;
 
-    // Emod is a pressure: convert to force/area for non-SI unit styles, as hooke/stiffness does for kn.
-    const double emod = emod_[itype][jtype] / force->nktv2p;
-    const double kn = normalStiffness(emod, sidata.radi, sidata.radj, sidata.is_wall);
-    const double ks = kn / kratio_[itype][jtype];
+    const double kn = normalStiffness(emod_[itype][jtype], sidata.radi, sidata.radj, sidata.radsum, sidata.is_wall);
+    const double ks = kn * ks_per_kn_[itype][jtype];
     const double meff = sidata.meff;
     // Dashpots only where asked for (PFC's default dp_nratio = dp_sratio = 0): the square roots are a measurable part
     // of the per-contact cost (bench/contact_kernel.sh).
@@ -117,8 +118,8 @@ class NormalModel<RRLINEAR> : public NormalModelBase {
   void endPass(SurfacesIntersectData &, ForceData &, ForceData &) {}
 
  protected:
-  double **emod_;      // PFC emod, Pa
-  double **kratio_;    // PFC kratio = kn / ks
+  double **emod_;       // PFC emod / force->nktv2p: force per area
+  double **ks_per_kn_;  // 1 / PFC kratio (kratio = kn / ks)
   double **friction_;  // coefficientFriction, only checked here (tangential history uses it)
   double **beta_n_;    // PFC dp_nratio
   double **beta_s_;    // PFC dp_sratio

@@ -14,6 +14,11 @@
 //   shearDampingRatio             dp_sratio    0 <= beta < 1     -     no (default 0)
 //
 // All are peratomtypepair tables (one value per pair of atom types; wall types count as atom types).
+//
+// Derived tables, computed once from the checked ones so that the per-contact kernel neither divides by the unit
+// factor nor by kratio (bench/results.md, "contact kernel: instruction counts"):
+//   kEmodForce      emod / force->nktv2p   (force per area; the same division the kernel did per contact)
+//   kShearPerNormal 1 / kratio            (ks = kn * this; exact for kratio a power of two, else round-off)
 #ifndef DSPILE_RRLINEAR_MATERIAL_H
 #define DSPILE_RRLINEAR_MATERIAL_H
 
@@ -29,6 +34,8 @@ extern const char *const kFriction;
 extern const char *const kRollingFriction;
 extern const char *const kNormalDampingRatio;
 extern const char *const kShearDampingRatio;
+extern const char *const kEmodForce;
+extern const char *const kShearPerNormal;
 
 MatrixProperty *createEffectiveModulus(PropertyRegistry &registry, const char *caller, bool sanity_checks);
 MatrixProperty *createStiffnessRatio(PropertyRegistry &registry, const char *caller, bool sanity_checks);
@@ -36,6 +43,8 @@ MatrixProperty *createFriction(PropertyRegistry &registry, const char *caller, b
 MatrixProperty *createRollingFriction(PropertyRegistry &registry, const char *caller, bool sanity_checks);
 MatrixProperty *createNormalDampingRatio(PropertyRegistry &registry, const char *caller, bool sanity_checks);
 MatrixProperty *createShearDampingRatio(PropertyRegistry &registry, const char *caller, bool sanity_checks);
+MatrixProperty *createEmodForce(PropertyRegistry &registry, const char *caller, bool sanity_checks);
+MatrixProperty *createShearPerNormal(PropertyRegistry &registry, const char *caller, bool sanity_checks);
 
 }  // namespace rrlinear
 }  // namespace dspile
