@@ -35,16 +35,21 @@ using namespace FixConst;
 namespace {
 
 // f - alpha |f| sign(u), sign(0) = 0: a particle at rest in a component is not damped in it (PFC convention).
-// Written as a choice between f - d, f + d and f instead of a product with sign(u) (the same numbers: d * 1, d * -1
-// and d * 0 are exact) because it compiles to compares and blends, without int-to-double conversions, and the
-// flat loops below vectorise (bench/results.md, "contact kernel: instruction counts").
+// The signs of the velocity components are random from atom to atom, so any branch on them is mispredicted about
+// every other time (callgrind --branch-sim: one miss per atom and component, the largest excess over the builtin
+// law's step, bench/results.md "contact kernel: instruction counts"). The two selects against zero compile to
+// compare-and-mask, without branches and without int-to-double conversions, and vectorise in the loop below. Same
+// numbers as f - alpha |f| sign(u): d - 0 = d and 0 - d = -d are exact, and f - (+0) = f.
 inline double damped(double f, double u, double alpha) {
   const double d = alpha * std::fabs(f);
-  return u > 0.0 ? f - d : (u < 0.0 ? f + d : f);
+  const double up = u > 0.0 ? d : 0.0;
+  const double down = u < 0.0 ? d : 0.0;
+  return f - (up - down);
 }
 
 // x[k] = damped(x[k], rate[k]) for k < n, over the flat (contiguous, LAMMPS memory->create) per-atom arrays.
-void damp_all(double *x, const double *rate, int n, double alpha) {
+// __restrict: x and rate are different per-atom arrays; without it the compiler must assume they overlap.
+void damp_all(double *__restrict x, const double *__restrict rate, int n, double alpha) {
   for (int k = 0; k < n; k++) x[k] = damped(x[k], rate[k], alpha);
 }
 
