@@ -35,16 +35,14 @@ using namespace FixConst;
 namespace {
 
 // f - alpha |f| sign(u), sign(0) = 0: a particle at rest in a component is not damped in it (PFC convention).
-// The signs of the velocity components are random from atom to atom, so any branch on them is mispredicted about
-// every other time (callgrind --branch-sim: one miss per atom and component, the largest excess over the builtin
-// law's step, bench/results.md "contact kernel: instruction counts"). The two selects against zero compile to
-// compare-and-mask, without branches and without int-to-double conversions, and vectorise in the loop below. Same
-// numbers as f - alpha |f| sign(u): d - 0 = d and 0 - d = -d are exact, and f - (+0) = f.
+// The signs of the velocity components are random from atom to atom, so a branch on them is mispredicted about
+// every other time (callgrind --branch-sim: one miss per atom component for a version with selects, which gcc
+// turned into jumps). sign(u) as the difference of the two comparisons converted to double compiles to
+// compare-and-mask and vectorises in the flat loop below, without branches; the numbers are those of
+// f - (alpha |f|) sign(u) with sign(u) in {-1, 0, 1}.
 inline double damped(double f, double u, double alpha) {
-  const double d = alpha * std::fabs(f);
-  const double up = u > 0.0 ? d : 0.0;
-  const double down = u < 0.0 ? d : 0.0;
-  return f - (up - down);
+  const double sign = double(u > 0.0) - double(u < 0.0);
+  return f - alpha * std::fabs(f) * sign;
 }
 
 // x[k] = damped(x[k], rate[k]) for k < n, over the flat (contiguous, LAMMPS memory->create) per-atom arrays.
