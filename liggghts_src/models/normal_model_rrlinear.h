@@ -71,12 +71,12 @@ class NormalModel<RRLINEAR> : public NormalModelBase {
 
   inline double stressStrainExponent() { return 1.; }
 
-  // Normal stiffness of one contact (force/length), deformability method; emod in force/area. radsum = radi + radj
-  // (the pair style's sidata.radsum, the same sum).
-  static inline double normalStiffness(double emod, double radi, double radj, double radsum, bool is_wall) {
+  // Normal stiffness of one contact (force/length), deformability method; emod in force/area,
+  // inv_radsum = 1 / (radi + radj).
+  static inline double normalStiffness(double emod, double radi, double radj, double inv_radsum, bool is_wall) {
     if (is_wall) return M_PI * radi * emod;  // rbar = R, L = R
     const double rbar = std::min(radi, radj);
-    return M_PI * rbar * rbar * emod / radsum;
+    return M_PI * rbar * rbar * emod * inv_radsum;
   }
 
   inline void surfacesIntersect(SurfacesIntersectData &sidata, ForceData &i_forces, ForceData &j_forces) {
@@ -84,7 +84,13 @@ class NormalModel<RRLINEAR> : public NormalModelBase {
     const int itype = sidata.itype;
     const int jtype = sidata.jtype;
 
-    const double kn = normalStiffness(emod_[itype][jtype], sidata.radi, sidata.radj, sidata.radsum, sidata.is_wall);
+    // One quotient per ball-ball contact, shared with rolling_friction rrlinear (rrlinear_material.h).
+    double inv_radsum = 0.0;
+    if (!sidata.is_wall) {
+      inv_radsum = 1.0 / sidata.radsum;  // the pair style's radi + radj
+      dspile::rrlinear::contact_scratch.inv_radsum = inv_radsum;
+    }
+    const double kn = normalStiffness(emod_[itype][jtype], sidata.radi, sidata.radj, inv_radsum, sidata.is_wall);
     const double ks = kn * ks_per_kn_[itype][jtype];
     const double meff = sidata.meff;
     // Dashpots only where asked for (PFC's default dp_nratio = dp_sratio = 0): the square roots are a measurable part

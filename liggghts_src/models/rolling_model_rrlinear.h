@@ -82,7 +82,9 @@ class RollingModel<ROLLING_RRLINEAR> : public RollingModelBase {
     const double twist = dtheta[0] * n[0] + dtheta[1] * n[1] + dtheta[2] * n[2];
     for (int k = 0; k < 3; k++) dtheta[k] -= twist * n[k];  // bending only
 
-    const double Rbar = sidata.is_wall ? sidata.radi : sidata.radi * sidata.radj / sidata.radsum;  // radi + radj
+    // 1 / (radi + radj) from model rrlinear, evaluated just before for this contact (rrlinear_material.h).
+    const double Rbar =
+        sidata.is_wall ? sidata.radi : sidata.radi * sidata.radj * dspile::rrlinear::contact_scratch.inv_radsum;
     const double kr = sidata.kt * Rbar * Rbar;
     for (int k = 0; k < 3; k++) M[k] -= kr * dtheta[k];
 

@@ -43,6 +43,16 @@ MatrixProperty *createFriction(PropertyRegistry &registry, const char *caller, b
 MatrixProperty *createRollingFriction(PropertyRegistry &registry, const char *caller, bool sanity_checks);
 MatrixProperty *createNormalDampingRatio(PropertyRegistry &registry, const char *caller, bool sanity_checks);
 MatrixProperty *createShearDampingRatio(PropertyRegistry &registry, const char *caller, bool sanity_checks);
+// Passed from `model rrlinear` to `rolling_friction rrlinear` within one contact evaluation: 1 / (R1 + R2), the
+// one quotient both need (kn = pi Emod rbar^2 / (R1 + R2), Rbar = R1 R2 / (R1 + R2)), so it is formed once.
+// LIGGGHTS' ContactModel calls the normal model before the rolling model for every contact, one contact at a
+// time on one thread, and the rolling model is registered only together with the normal model
+// (register_contact_styles.cpp), so the value read is always that of the same contact. Walls do not use it.
+struct ContactScratch {
+  double inv_radsum;
+};
+inline ContactScratch contact_scratch;
+
 MatrixProperty *createEmodForce(PropertyRegistry &registry, const char *caller, bool sanity_checks);
 MatrixProperty *createShearPerNormal(PropertyRegistry &registry, const char *caller, bool sanity_checks);
 
