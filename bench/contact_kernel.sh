@@ -19,10 +19,13 @@ mpirun -np "$np" "$lmp" -in "$top/inputs/in.density" -var inputs "$top/inputs" -
 grep "^density test" "$work/log.prepare"
 python3 "$here/liggghts_to_lammps_data.py" "$work/kernel_packing.data" "$work/kernel_packing.lammps.data"
 peer=/usr/bin/lmp   # Debian's lammps package (scripts/install-deps.sh)
-export OMP_NUM_THREADS=1   # Debian's LAMMPS is built with OpenMP; one thread per rank as the others
+export OMP_NUM_THREADS=1   # Debian's LAMMPS is built with OpenMP; one thread per rank as the others (nproc
+                           # obeys it, hence nproc --all for the machine line)
 loop_time() { grep -m1 "^Loop time" "$1" | awk '{print $4}'; }
+# force-computation time: LIGGGHTS prints "Pair  time (%) = T (P)", LAMMPS a table row "Pair | min | avg | ..."
+pair_time() { awk '/^Pair  *time/{print $5; exit} /^Pair  *\|/{print $5; exit}' "$1"; }
 contacts() { grep -m1 "^Total # of neighbors" "$1" | awk '{print $6}'; }
-declare -A t
+declare -A t pt
 for law in builtin rrlinear lammps builtin rrlinear lammps; do   # alternate, twice: a busy moment hits all alike
   if [[ $law == lammps ]]; then
     mpirun -np "$np" "$peer" -in in.kernel_lammps -var steps "$steps" -var out "$work" -log "$work/log.$law" > /dev/null
@@ -31,6 +34,7 @@ for law in builtin rrlinear lammps builtin rrlinear lammps; do   # alternate, tw
       -log "$work/log.$law" > /dev/null
   fi
   t[$law]="${t[$law]:-} $(loop_time "$work/log.$law")"
+  pt[$law]="${pt[$law]:-} $(pair_time "$work/log.$law")"
   cp "$work/log.$law" "$work/last.$law"
 done
 best() { tr ' ' '\n' <<<"$1" | grep . | sort -g | head -1; }
@@ -40,20 +44,24 @@ pps_b=$(pps "$tb"); pps_r=$(pps "$tr"); pps_l=$(pps "$tl")
 ratio=$(python3 -c "print(f'{$tb/$tr:.3f}')"); ratio_l=$(python3 -c "print(f'{$tl/$tr:.3f}')")
 ratio_f=$(python3 -c "print(f'{min($tb,$tl)/$tr:.3f}')")
 fastest=$(python3 -c "print('LIGGGHTS builtin' if $tb <= $tl else 'LAMMPS granular')")
+# On a shared machine the loop time of 2 ranks is mostly waiting in Comm for a descheduled partner; the pair
+# (force) time is the kernel's own, so its ratio is given too.
+pb=$(best "${pt[builtin]}"); pr=$(best "${pt[rrlinear]}"); pl=$(best "${pt[lammps]}")
+pratio_f=$(python3 -c "print(f'{min($pb,$pl)/$pr:.3f}')")
 
 breakdown=$(sed -n '/^Pair  *time/,/^Other/p' "$work/last.rrlinear" | sed 's/^/    /')
-machine="$(uname -n), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
+machine="$(uname -n), $(nproc --all) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
 table="### contact kernel, $(date -u +%F) on $machine
 N = $N particles, $steps steps, $np MPI ranks, dt 2e-6 s, skin 0.13 mm, newton off (best of 2 each, alternated)
 
-| law | loop time [s] | particle-steps/s |
-|---|---|---|
-| LIGGGHTS hooke/stiffness + epsd2 + viscous | $tb | $pps_b |
-| LAMMPS ($(dpkg-query -W -f='${Version}' lammps 2>/dev/null)) granular hooke + linear_history + sds + viscous | $tl | $pps_l |
-| dspile rrlinear + damping/local | $tr | $pps_r |
-| ratio rrlinear / LIGGGHTS builtin | | $ratio |
-| ratio rrlinear / LAMMPS granular | | $ratio_l |
-| ratio rrlinear / fastest peer ($fastest) (goal >= 1.0) | | $ratio_f |
+| law | loop time [s] | particle-steps/s | pair time [s] |
+|---|---|---|---|
+| LIGGGHTS hooke/stiffness + epsd2 + viscous | $tb | $pps_b | $pb |
+| LAMMPS ($(dpkg-query -W -f='${Version}' lammps 2>/dev/null)) granular hooke + linear_history + sds + viscous | $tl | $pps_l | $pl |
+| dspile rrlinear + damping/local | $tr | $pps_r | $pr |
+| ratio rrlinear / LIGGGHTS builtin | | $ratio | |
+| ratio rrlinear / LAMMPS granular | | $ratio_l | |
+| ratio rrlinear / fastest peer ($fastest) (goal >= 1.0) | | $ratio_f | $pratio_f |
 
 what differs between the laws (same packing, friction 0.65, rolling friction 0.2, no contact damping):
 
