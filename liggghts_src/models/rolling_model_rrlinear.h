@@ -61,9 +61,9 @@ class RollingModel<ROLLING_RRLINEAR> : public RollingModelBase {
 
     // Rotate the stored moment with the contact (keep it in the tangent plane, keep its magnitude): M is
     // projected and scaled by s = |M_old| / |M_proj| = sqrt(1 + y), y = Mn^2 / |M_proj|^2 (|M_old|^2 =
-    // |M_proj|^2 + Mn^2). The normal turns little per step, so y is tiny , as the square of the turn of the normal per step,
-    // and s = 1 + y/2 - y^2/8 is exact to round-off (the next term, y^3/16, is below 1e-16 for y < 1e-5): no
-    // square root per contact (bench/results.md, "contact kernel: instruction counts").
+    // |M_proj|^2 + Mn^2). The normal turns little per step, so y, the square of that turn, is tiny, and
+    // s = 1 + y/2 - y^2/8 is exact to round-off (the next term, y^3/16, is below 1e-16 for y < 1e-5): no square
+    // root per contact (bench/results.md, "contact kernel: instruction counts").
     double M[3] = {hist[0], hist[1], hist[2]};
     const double Mn = M[0] * n[0] + M[1] * n[1] + M[2] * n[2];
     for (int k = 0; k < 3; k++) M[k] -= Mn * n[k];
