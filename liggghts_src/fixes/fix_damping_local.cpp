@@ -34,22 +34,8 @@ using namespace FixConst;
 
 namespace {
 
-// f - alpha |f| sign(u), sign(0) = 0: a particle at rest in a component is not damped in it (PFC convention).
-// The signs of the velocity components are random from atom to atom, so a branch on them is mispredicted about
-// every other time (callgrind --branch-sim: one miss per atom component for a version with selects, which gcc
-// turned into jumps). sign(u) as the difference of the two comparisons converted to double compiles to
-// compare-and-mask and vectorises in the flat loop below, without branches; the numbers are those of
-// f - (alpha |f|) sign(u) with sign(u) in {-1, 0, 1}.
-inline double damped(double f, double u, double alpha) {
-  const double sign = double(u > 0.0) - double(u < 0.0);
-  return f - alpha * std::fabs(f) * sign;
-}
-
-// x[k] = damped(x[k], rate[k]) for k < n, over the flat (contiguous, LAMMPS memory->create) per-atom arrays.
-// __restrict: x and rate are different per-atom arrays; without it the compiler must assume they overlap.
-void damp_all(double *__restrict x, const double *__restrict rate, int n, double alpha) {
-  for (int k = 0; k < n; k++) x[k] = damped(x[k], rate[k], alpha);
-}
+// sign(x) with sign(0) = 0: a particle at rest in a component is not damped in it (PFC convention).
+inline double sign_of(double x) { return (x > 0.0) - (x < 0.0); }
 
 // Parses a floating-point argument completely; returns false on trailing garbage or no number.
 bool parse_double(const char *s, double &out) {
@@ -159,17 +145,8 @@ void FixDampingLocal::apply_damping() {
   double **x = atom->x;
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
-  if (nlocal == 0) return;
   const bool streaming = domain->deform_vremap != 0;
   const int stream_bits = domain->deform_groupbit;
-  // Group all without a streaming field (the usual case): one flat loop over 3 nlocal components, no mask tests.
-  const bool every_atom = groupbit == 1 && !streaming;  // group "all" is group 0
-  const bool do_torque = torque_flag_;
-  if (every_atom) {
-    damp_all(&f[0][0], &v[0][0], 3 * nlocal, alpha_);
-    if (do_torque) damp_all(&atom->torque[0][0], &atom->omega[0][0], 3 * nlocal, alpha_);
-    return;
-  }
   double rate_per_length[3] = {0.0, 0.0, 0.0};
   if (streaming)
     for (int k = 0; k < 3; k++) rate_per_length[k] = domain->h_rate[k] / domain->prd[k];
@@ -178,17 +155,17 @@ void FixDampingLocal::apply_damping() {
     if (streaming && (mask[i] & stream_bits)) {
       for (int k = 0; k < 3; k++) {
         const double u = v[i][k] - domain->h_ratelo[k] - rate_per_length[k] * (x[i][k] - domain->boxlo[k]);
-        f[i][k] = damped(f[i][k], u, alpha_);
+        f[i][k] -= alpha_ * std::fabs(f[i][k]) * sign_of(u);
       }
     } else {
-      for (int k = 0; k < 3; k++) f[i][k] = damped(f[i][k], v[i][k], alpha_);
+      for (int k = 0; k < 3; k++) f[i][k] -= alpha_ * std::fabs(f[i][k]) * sign_of(v[i][k]);
     }
   }
-  if (!do_torque) return;
+  if (!torque_flag_) return;
   double **torque = atom->torque;
   double **omega = atom->omega;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    for (int k = 0; k < 3; k++) torque[i][k] = damped(torque[i][k], omega[i][k], alpha_);
+    for (int k = 0; k < 3; k++) torque[i][k] -= alpha_ * std::fabs(torque[i][k]) * sign_of(omega[i][k]);
   }
 }

@@ -42,7 +42,7 @@ class NormalModel<RRLINEAR> : public NormalModelBase {
   NormalModel(LAMMPS *lmp, IContactHistorySetup *hsetup, class ContactModelBase *c)
       : NormalModelBase(lmp, hsetup, c),
         emod_(NULL),
-        ks_per_kn_(NULL),
+        kratio_(NULL),
         friction_(NULL),
         beta_n_(NULL),
         beta_s_(NULL) {}
@@ -52,17 +52,15 @@ class NormalModel<RRLINEAR> : public NormalModelBase {
 
   void connectToProperties(PropertyRegistry &registry) {
     using namespace dspile::rrlinear;
-    // emod already divided by the unit factor and 1/kratio, per type pair (rrlinear_material.h): no division
-    // by either per contact.
-    registry.registerProperty(kEmodForce, &createEmodForce);
-    registry.registerProperty(kShearPerNormal, &createShearPerNormal);
+    registry.registerProperty(kEffectiveModulus, &createEffectiveModulus);
+    registry.registerProperty(kStiffnessRatio, &createStiffnessRatio);
     // coefficientFriction is used by `tangential history`; it is read (and checked >= 0) here too because
     // LIGGGHTS' own reader accepts negative values.
     registry.registerProperty(kFriction, &createFriction);
     registry.registerProperty(kNormalDampingRatio, &createNormalDampingRatio);
     registry.registerProperty(kShearDampingRatio, &createShearDampingRatio);
-    registry.connect(kEmodForce, emod_, "model rrlinear");
-    registry.connect(kShearPerNormal, ks_per_kn_, "model rrlinear");
+    registry.connect(kEffectiveModulus, emod_, "model rrlinear");
+    registry.connect(kStiffnessRatio, kratio_, "model rrlinear");
     registry.connect(kFriction, friction_, "model rrlinear");
     registry.connect(kNormalDampingRatio, beta_n_, "model rrlinear");
     registry.connect(kShearDampingRatio, beta_s_, "model rrlinear");
@@ -71,12 +69,11 @@ class NormalModel<RRLINEAR> : public NormalModelBase {
 
   inline double stressStrainExponent() { return 1.; }
 
-  // Normal stiffness of one contact (force/length), deformability method; emod in force/area,
-  // inv_radsum = 1 / (radi + radj).
-  static inline double normalStiffness(double emod, double radi, double radj, double inv_radsum, bool is_wall) {
+  // Normal stiffness of one contact (force/length), deformability method.
+  static inline double normalStiffness(double emod, double radi, double radj, bool is_wall) {
     if (is_wall) return M_PI * radi * emod;  // rbar = R, L = R
     const double rbar = std::min(radi, radj);
-    return M_PI * rbar * rbar * emod * inv_radsum;
+    return M_PI * rbar * rbar * emod / (radi + radj);
   }
 
   inline void surfacesIntersect(SurfacesIntersectData &sidata, ForceData &i_forces, ForceData &j_forces) {
@@ -84,14 +81,10 @@ class NormalModel<RRLINEAR> : public NormalModelBase {
     const int itype = sidata.itype;
     const int jtype = sidata.jtype;
 
-    // One quotient per ball-ball contact, shared with rolling_friction rrlinear (rrlinear_material.h).
-    double inv_radsum = 0.0;
-    if (!sidata.is_wall) {
-      inv_radsum = 1.0 / sidata.radsum;  // the pair style's radi + radj
-      dspile::rrlinear::contact_scratch.inv_radsum = inv_radsum;
-    }
-    const double kn = normalStiffness(emod_[itype][jtype], sidata.radi, sidata.radj, inv_radsum, sidata.is_wall);
-    const double ks = kn * ks_per_kn_[itype][jtype];
+    // Emod is a pressure: convert to force/area for non-SI unit styles, as hooke/stiffness does for kn.
+    const double emod = emod_[itype][jtype] / force->nktv2p;
+    const double kn = normalStiffness(emod, sidata.radi, sidata.radj, sidata.is_wall);
+    const double ks = kn / kratio_[itype][jtype];
     const double meff = sidata.meff;
     // Dashpots only where asked for (PFC's default dp_nratio = dp_sratio = 0): the square roots are a measurable part
     // of the per-contact cost (bench/contact_kernel.sh).
@@ -124,8 +117,8 @@ class NormalModel<RRLINEAR> : public NormalModelBase {
   void endPass(SurfacesIntersectData &, ForceData &, ForceData &) {}
 
  protected:
-  double **emod_;       // PFC emod / force->nktv2p: force per area
-  double **ks_per_kn_;  // 1 / PFC kratio (kratio = kn / ks)
+  double **emod_;      // PFC emod, Pa
+  double **kratio_;    // PFC kratio = kn / ks
   double **friction_;  // coefficientFriction, only checked here (tangential history uses it)
   double **beta_n_;    // PFC dp_nratio
   double **beta_s_;    // PFC dp_sratio

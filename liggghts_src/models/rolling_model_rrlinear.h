@@ -59,18 +59,15 @@ class RollingModel<ROLLING_RRLINEAR> : public RollingModelBase {
     const double *const n = sidata.en;
     double *const hist = &sidata.contact_history[history_offset_];
 
-    // Rotate the stored moment with the contact (keep it in the tangent plane, keep its magnitude): M is
-    // projected and scaled by s = |M_old| / |M_proj| = sqrt(1 + y), y = Mn^2 / |M_proj|^2 (|M_old|^2 =
-    // |M_proj|^2 + Mn^2). The normal turns little per step, so y, the square of that turn, is tiny, and
-    // s = 1 + y/2 - y^2/8 is exact to round-off (the next term, y^3/16, is below 1e-16 for y < 1e-5): no square
-    // root per contact (bench/results.md, "contact kernel: instruction counts").
+    // Rotate the stored moment with the contact (keep it in the tangent plane, keep its magnitude). Squared
+    // magnitudes and one square root (bench/contact_kernel.sh: square roots are a visible part of the cost).
     double M[3] = {hist[0], hist[1], hist[2]};
+    const double old2 = M[0] * M[0] + M[1] * M[1] + M[2] * M[2];
     const double Mn = M[0] * n[0] + M[1] * n[1] + M[2] * n[2];
     for (int k = 0; k < 3; k++) M[k] -= Mn * n[k];
     const double proj2 = M[0] * M[0] + M[1] * M[1] + M[2] * M[2];
-    if (proj2 > 0.0 && Mn != 0.0) {
-      const double y = Mn * Mn / proj2;
-      const double s = y < 1e-5 ? 1.0 + y * (0.5 - 0.125 * y) : std::sqrt(1.0 + y);
+    if (proj2 > 0.0 && proj2 != old2) {
+      const double s = std::sqrt(old2 / proj2);
       for (int k = 0; k < 3; k++) M[k] *= s;
     }
 
@@ -82,9 +79,7 @@ class RollingModel<ROLLING_RRLINEAR> : public RollingModelBase {
     const double twist = dtheta[0] * n[0] + dtheta[1] * n[1] + dtheta[2] * n[2];
     for (int k = 0; k < 3; k++) dtheta[k] -= twist * n[k];  // bending only
 
-    // 1 / (radi + radj) from model rrlinear, evaluated just before for this contact (rrlinear_material.h).
-    const double Rbar =
-        sidata.is_wall ? sidata.radi : sidata.radi * sidata.radj * dspile::rrlinear::contact_scratch.inv_radsum;
+    const double Rbar = sidata.is_wall ? sidata.radi : sidata.radi * sidata.radj / (sidata.radi + sidata.radj);
     const double kr = sidata.kt * Rbar * Rbar;
     for (int k = 0; k < 3; k++) M[k] -= kr * dtheta[k];
 

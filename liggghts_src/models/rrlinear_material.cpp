@@ -6,7 +6,6 @@
 #include "atom.h"
 #include "error.h"
 #include "fix_property_global.h"
-#include "force.h"
 #include "modify.h"
 
 namespace dspile {
@@ -18,8 +17,6 @@ const char *const kFriction = "rrlinear_coefficientFriction";
 const char *const kRollingFriction = "rrlinear_coefficientRollingFriction";
 const char *const kNormalDampingRatio = "rrlinear_normalDampingRatio";
 const char *const kShearDampingRatio = "rrlinear_shearDampingRatio";
-const char *const kEmodForce = "rrlinear_effectiveModulusForce";
-const char *const kShearPerNormal = "rrlinear_shearPerNormalStiffness";
 
 namespace {
 
@@ -100,26 +97,6 @@ MatrixProperty *createNormalDampingRatio(PropertyRegistry &registry, const char 
 MatrixProperty *createShearDampingRatio(PropertyRegistry &registry, const char *caller, bool) {
   return readTable(registry, "shearDampingRatio", caller, false, 0.0,
                    {0.0, true, 1.0, "0 <= ratio < 1 of critical damping (PFC dp_sratio), default 0"});
-}
-
-// The derived tables read (and check) the same property/global tables as the plain ones, so a bad or missing
-// entry gives the same error whichever the registry creates first.
-MatrixProperty *createEmodForce(PropertyRegistry &registry, const char *caller, bool sanity_checks) {
-  MatrixProperty *table = createEffectiveModulus(registry, caller, sanity_checks);
-  // Emod is a pressure: force/area for non-SI unit styles, as hooke/stiffness converts its kn.
-  const double nktv2p = registry.getLAMMPS()->force->nktv2p;
-  const int ntypes = registry.max_type();
-  for (int i = 1; i <= ntypes; i++)
-    for (int j = 1; j <= ntypes; j++) table->data[i][j] /= nktv2p;
-  return table;
-}
-
-MatrixProperty *createShearPerNormal(PropertyRegistry &registry, const char *caller, bool sanity_checks) {
-  MatrixProperty *table = createStiffnessRatio(registry, caller, sanity_checks);
-  const int ntypes = registry.max_type();
-  for (int i = 1; i <= ntypes; i++)
-    for (int j = 1; j <= ntypes; j++) table->data[i][j] = 1.0 / table->data[i][j];
-  return table;
 }
 
 }  // namespace rrlinear

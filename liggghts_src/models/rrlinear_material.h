@@ -14,11 +14,6 @@
 //   shearDampingRatio             dp_sratio    0 <= beta < 1     -     no (default 0)
 //
 // All are peratomtypepair tables (one value per pair of atom types; wall types count as atom types).
-//
-// Derived tables, computed once from the checked ones so that the per-contact kernel neither divides by the unit
-// factor nor by kratio (bench/results.md, "contact kernel: instruction counts"):
-//   kEmodForce      emod / force->nktv2p   (force per area; the same division the kernel did per contact)
-//   kShearPerNormal 1 / kratio            (ks = kn * this; exact for kratio a power of two, else round-off)
 #ifndef DSPILE_RRLINEAR_MATERIAL_H
 #define DSPILE_RRLINEAR_MATERIAL_H
 
@@ -34,8 +29,6 @@ extern const char *const kFriction;
 extern const char *const kRollingFriction;
 extern const char *const kNormalDampingRatio;
 extern const char *const kShearDampingRatio;
-extern const char *const kEmodForce;
-extern const char *const kShearPerNormal;
 
 MatrixProperty *createEffectiveModulus(PropertyRegistry &registry, const char *caller, bool sanity_checks);
 MatrixProperty *createStiffnessRatio(PropertyRegistry &registry, const char *caller, bool sanity_checks);
@@ -43,18 +36,6 @@ MatrixProperty *createFriction(PropertyRegistry &registry, const char *caller, b
 MatrixProperty *createRollingFriction(PropertyRegistry &registry, const char *caller, bool sanity_checks);
 MatrixProperty *createNormalDampingRatio(PropertyRegistry &registry, const char *caller, bool sanity_checks);
 MatrixProperty *createShearDampingRatio(PropertyRegistry &registry, const char *caller, bool sanity_checks);
-// Passed from `model rrlinear` to `rolling_friction rrlinear` within one contact evaluation: 1 / (R1 + R2), the
-// one quotient both need (kn = pi Emod rbar^2 / (R1 + R2), Rbar = R1 R2 / (R1 + R2)), so it is formed once.
-// LIGGGHTS' ContactModel calls the normal model before the rolling model for every contact, one contact at a
-// time on one thread, and the rolling model is registered only together with the normal model
-// (register_contact_styles.cpp), so the value read is always that of the same contact. Walls do not use it.
-struct ContactScratch {
-  double inv_radsum;
-};
-inline ContactScratch contact_scratch;
-
-MatrixProperty *createEmodForce(PropertyRegistry &registry, const char *caller, bool sanity_checks);
-MatrixProperty *createShearPerNormal(PropertyRegistry &registry, const char *caller, bool sanity_checks);
 
 }  // namespace rrlinear
 }  // namespace dspile
