@@ -11,6 +11,7 @@ add_library(dspile_coupling STATIC
   structure_server.cpp
   dem_client.cpp
   launch.cpp
+  stop_signals.cpp
   nodal_forces.cpp
   restart_record.cpp)
 target_include_directories(dspile_coupling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

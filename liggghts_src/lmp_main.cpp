@@ -10,6 +10,7 @@
 #include "input.h"
 #include "lammps.h"
 #include "register_styles.h"
+#include "run_stop_request.h"
 
 int main(int argc, char **argv) {
   MPI_Init(&argc, &argv);
@@ -17,11 +18,16 @@ int main(int argc, char **argv) {
   // buffered stdout, so its "ERROR on proc N: ..." would never reach the user (seen with the stock binary).
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   dspile::register_contact_styles();
-  {
+  int status = 0;
+  try {
     LAMMPS_NS::LAMMPS lammps(argc, argv, dspile::coupling::dem_communicator());
     dspile::register_all_styles(&lammps);
     lammps.input->file();
+  } catch (const dspile::RunStopRequest &stop) {
+    // A run stopped on a signal (fix checkpoint): the LAMMPS object is gone by now, its files closed and a
+    // coupling partner shut down; the reason is in the log already.
+    status = stop.exit_status;
   }
   MPI_Finalize();
-  return 0;
+  return status;
 }

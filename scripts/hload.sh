@@ -25,8 +25,18 @@ if [[ "${1:-}" == "--resume" ]]; then
   echo "resuming the horizontal loading test in $out from the checkpoint of step $step"
 fi
 cd "$top/inputs"
+# A run stopped by a signal (a batch system's time limit, Ctrl-C: doc/fix_checkpoint.md) has written a checkpoint
+# of the step it stopped at: say how to go on, and end with its status.
+status=0
 mpirun -np "$np" "$top/build/lmp" -in in.hload -var out "$out" -var shellfe "$top/build/shellfe/shellfe" \
-  -log "$log" "${resume[@]}" "$@"
+  -log "$log" "${resume[@]}" "$@" || status=$?
+if (( status != 0 )); then
+  if grep -q "^fix checkpoint: run stopped by" "$log" 2>/dev/null; then
+    echo "the horizontal loading test stopped on a signal after a checkpoint; go on with:"
+    echo "  DSPILE_OUT=$out bash $top/scripts/main.sh --resume $*"
+  fi
+  exit "$status"
+fi
 "$DSPILE_PYTHON" "$top/scripts/make_pvd.py" "$out/particles.pvd" "$out/particles_" vtp 4.0e-6
 "$DSPILE_PYTHON" "$top/scripts/plates_alone.py" "$out" "$top/build/shellfe/shellfe"
 "$DSPILE_PYTHON" "$top/scripts/plot_hload.py" "$out"

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <numeric>
 #include <string>
 #include <system_error>
 #include <utility>
@@ -19,12 +20,16 @@
 #include "update.h"
 #include "write_restart.h"
 
+#include "run_stop_request.h"
+#include "stop_signal_handler.h"
+#include "stop_signals.h"
+
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
 namespace {
 
-const char *kSyntax = "fix ID group checkpoint N PREFIX [keep K] [first yes|no]";
+const char *kSyntax = "fix ID group checkpoint N PREFIX [keep K] [first yes|no] [signals yes|no] [poll P]";
 
 bool parse_positive_int(const char *s, int &v) {
   char *end = nullptr;
@@ -37,11 +42,12 @@ bool parse_positive_int(const char *s, int &v) {
 
 }  // namespace
 
-FixCheckpoint::FixCheckpoint(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg), keep_(2), first_(false) {
+FixCheckpoint::FixCheckpoint(LAMMPS *lmp, int narg, char **arg)
+    : Fix(lmp, narg, arg), keep_(2), first_(false), period_(1), signals_(true), poll_(50) {
   if (narg < 5)
     error->all(FLERR, (std::string("Illegal fix checkpoint command: N and PREFIX needed (syntax: ") + kSyntax + ")")
                           .c_str());
-  if (!parse_positive_int(arg[3], nevery))
+  if (!parse_positive_int(arg[3], period_))
     error->all(FLERR, (std::string("Illegal fix checkpoint command: N = ") + arg[3] +
                        " (allowed: an integer N >= 1, the steps between two checkpoints)").c_str());
   prefix_ = arg[4];
@@ -51,20 +57,31 @@ FixCheckpoint::FixCheckpoint(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg,
     error->all(FLERR, ("Illegal fix checkpoint command: PREFIX = " + prefix_ + " (allowed: a prefix in an existing " +
                        "folder; " + dir.string() + " is not one)").c_str());
   for (int iarg = 5; iarg < narg; iarg += 2) {
-    if (std::strcmp(arg[iarg], "first") == 0) {
-      const std::string v = iarg + 1 < narg ? arg[iarg + 1] : "";
+    const std::string key = arg[iarg], v = iarg + 1 < narg ? arg[iarg + 1] : "";
+    if (key == "first" || key == "signals") {
       if (v != "yes" && v != "no")
-        error->all(FLERR, ("Illegal fix checkpoint command: first = " + v + " (allowed: yes or no)").c_str());
-      first_ = v == "yes";
-      continue;
+        error->all(FLERR, ("Illegal fix checkpoint command: " + key + " = " + v + " (allowed: yes or no)").c_str());
+      (key == "first" ? first_ : signals_) = v == "yes";
+    } else if (key == "keep") {
+      if (!parse_positive_int(v.c_str(), keep_))
+        error->all(FLERR, ("Illegal fix checkpoint command: keep = " + v +
+                           " (allowed: an integer K >= 1, the checkpoints kept)").c_str());
+    } else if (key == "poll") {
+      if (!parse_positive_int(v.c_str(), poll_))
+        error->all(FLERR, ("Illegal fix checkpoint command: poll = " + v +
+                           " (allowed: an integer P >= 1, the steps between two checks for a stop signal)").c_str());
+    } else {
+      error->all(FLERR, ("Illegal fix checkpoint command: keyword '" + key +
+                         "' (allowed: keep K, first yes|no, signals yes|no, poll P; syntax: " + kSyntax + ")").c_str());
     }
-    if (std::strcmp(arg[iarg], "keep") != 0)
-      error->all(FLERR, (std::string("Illegal fix checkpoint command: keyword '") + arg[iarg] +
-                         "' (allowed: keep K, first yes|no; syntax: " + kSyntax + ")").c_str());
-    if (iarg + 1 >= narg || !parse_positive_int(arg[iarg + 1], keep_))
-      error->all(FLERR, (std::string("Illegal fix checkpoint command: keep = ") + (iarg + 1 < narg ? arg[iarg + 1] : "") +
-                         " (allowed: an integer K >= 1, the checkpoints kept)").c_str());
   }
+  // end_of_step runs every nevery steps: at every checkpoint step and, with signals, at every poll step
+  nevery = signals_ ? std::gcd(period_, poll_) : period_;
+  if (signals_) dspile::StopSignalHandler::hold();
+}
+
+FixCheckpoint::~FixCheckpoint() {
+  if (signals_) dspile::StopSignalHandler::release();
 }
 
 int FixCheckpoint::setmask() { return END_OF_STEP; }
@@ -75,9 +92,40 @@ void FixCheckpoint::setup(int) {
   if (first_) write_checkpoint();
 }
 
-void FixCheckpoint::end_of_step() { write_checkpoint(); }
+void FixCheckpoint::end_of_step() {
+  const bigint step = update->ntimestep;
+  const bool due = step % period_ == 0;
+  if (due) write_checkpoint();
+  if (signals_ && step % poll_ == 0) {
+    const int signo = caught_signal_on_any_rank();
+    if (signo != 0) stop_for_signal(signo, due);
+  }
+}
 
-void FixCheckpoint::write_checkpoint() {
+int FixCheckpoint::caught_signal_on_any_rank() const {
+  int mine = dspile::StopSignalHandler::caught(), any = 0;
+  MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
+  return any;
+}
+
+// Every rank has the same signo at the same step (the Allreduce above), so every rank throws here: lmp's main
+// catches it outside the LAMMPS object, whose destruction closes the dumps and files and shuts the partner down.
+void FixCheckpoint::stop_for_signal(int signo, bool written_now) {
+  const std::string file = written_now ? last_written_ : write_checkpoint();
+  char msg[1024];
+  std::snprintf(msg, sizeof msg,
+                "fix checkpoint: run stopped by %s at step %lld, after its checkpoint %s; resume from it "
+                "(doc/checkpoints.md)",
+                dspile::coupling::stop_signal_name(signo), static_cast<long long>(update->ntimestep), file.c_str());
+  if (comm->me == 0) {
+    if (screen) std::fprintf(screen, "%s\n", msg);
+    if (logfile) std::fprintf(logfile, "%s\n", msg);
+  }
+  std::fflush(nullptr);
+  throw dspile::RunStopRequest(msg, 128 + signo);
+}
+
+std::string FixCheckpoint::write_checkpoint() {
   const double t0 = MPI_Wtime();
   const std::string file = prefix_ + "_" + std::to_string(static_cast<long long>(update->ntimestep)) + ".restart";
   std::string tmp = file + ".tmp";
@@ -100,6 +148,8 @@ void FixCheckpoint::write_checkpoint() {
     if (screen) std::fputs(msg, screen), std::fflush(screen);
     if (logfile) std::fputs(msg, logfile), std::fflush(logfile);
   }
+  last_written_ = file;
+  return file;
 }
 
 void FixCheckpoint::drop_old_checkpoints() const {

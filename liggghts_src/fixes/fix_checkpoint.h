@@ -7,8 +7,11 @@
    that a file with the final name is always whole; the `keep` newest are kept, older ones are deleted.
    Unlike `write_restart` between two runs, it does not end the run: LIGGGHTS' run set-up (new neighbour lists,
    and a first step that adds the mesh walls' forces twice) would perturb the run at every checkpoint.
-   Define it after every other fix: it writes at the end of the step, after the others' end_of_step.
-   See doc/fix_checkpoint.md.
+   With `signals yes` (the default) a SIGTERM, SIGINT, SIGUSR1 or SIGXCPU (a batch system's time limit, Ctrl-C)
+   does not kill the run: at the next poll step every rank agrees, a checkpoint of that step is written, and the
+   process ends cleanly (dspile::RunStopRequest: dumps, logs and a coupling partner closed) with status 128 + the
+   signal's number. Define it after every other fix: it writes at the end of the step, after the others'
+   end_of_step. See doc/fix_checkpoint.md.
 ------------------------------------------------------------------------- */
 
 #ifdef FIX_CLASS
@@ -29,19 +32,28 @@ namespace LAMMPS_NS {
 class FixCheckpoint : public Fix {
  public:
   FixCheckpoint(class LAMMPS *, int, char **);
+  ~FixCheckpoint();
   int setmask();
   void setup(int);
   void end_of_step();
 
  private:
-  // PREFIX_<step>.restart for the current step (every rank takes part)
-  void write_checkpoint();
+  // PREFIX_<step>.restart for the current step (every rank takes part); returns its name
+  std::string write_checkpoint();
+  // signals yes: the signal any rank has caught since the run started (0: none), agreed by every rank
+  int caught_signal_on_any_rank() const;
+  // writes this step's checkpoint (unless just written), says so and throws dspile::RunStopRequest on every rank
+  void stop_for_signal(int signo, bool written_now);
   // the checkpoint files of this prefix on disk, by step, without the `keep` newest: deleted after a write
   void drop_old_checkpoints() const;
 
   std::string prefix_;  // files PREFIX_<step>.restart
   int keep_;            // checkpoints kept (>= 1)
   bool first_;          // also write one at the run's set-up (its first step), before the first multiple of N
+  int period_;          // N: steps between two checkpoints
+  bool signals_;        // catch the stop signals (coupling/stop_signals.h) and stop cleanly after a checkpoint
+  int poll_;            // signals yes: steps between two checks whether a rank caught one (an MPI_Allreduce)
+  std::string last_written_;  // the newest checkpoint this fix wrote
 };
 
 }  // namespace LAMMPS_NS

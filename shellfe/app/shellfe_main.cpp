@@ -19,6 +19,7 @@
 #include "shellfe/solver.h"
 #include "launch.h"
 #include "shellfe_partner.h"
+#include "stop_signals.h"
 #include "structure_server.h"
 
 // Constrained and tied node sets, in input order (the columns of the reaction CSV).
@@ -216,7 +217,11 @@ static int main_partner(int argc, char **argv, const char *in) {
     MPI_Abort(MPI_COMM_WORLD, 1);
     return 1;
   }
+  // The DEM side decides when a coupled run ends (coupling/stop_signals.h): on a batch system's SIGTERM its
+  // checkpoint asks this partner for its state, then shuts it down. PETSc's handler would abort the job instead.
+  dspile::coupling::ignore_stop_signals();
   const int rc = run_partner(in, c.local, c.inter);
+  dspile::coupling::default_stop_signals();  // served and written: nothing left to protect
   PetscFinalize();
   if (rc == 0 && c.spawned) MPI_Comm_disconnect(&c.inter);
   // MPMD: the split communicator and the intercommunicator are ours to free (valgrind, bench/soak.sh: PETSc's

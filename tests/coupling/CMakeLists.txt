@@ -46,6 +46,8 @@ if(TARGET shellfe_lib)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_hload_heads.py 800 0.002 PROCESSORS 2 LABELS coupling)
   dspile_add_run_test(NAME coupling_hload_resume
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_hload_resume.py 800 0.002 4000 PROCESSORS 2 LABELS coupling)
+  dspile_add_run_test(NAME coupling_hload_signal
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_hload_signal.py 800 0.002 4000 PROCESSORS 3 LABELS coupling)
   dspile_add_run_test(NAME coupling_interval_convergence
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_interval_convergence.py PROCESSORS 2 LABELS coupling)
 endif()
