@@ -12,6 +12,7 @@ add_library(shellfe_lib STATIC
   src/assembly.cpp
   src/linear_solver.cpp
   src/nonlinear_driver.cpp
+  src/snes_driver.cpp
   src/dynamic_driver.cpp
   src/state_io.cpp
   src/output.cpp)

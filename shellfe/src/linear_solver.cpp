@@ -1,26 +1,21 @@
 // shellfe::Solver, linear solve: one KSP solve of the assembled operator (options prefix shell_), with the checks
-// that turn a singular or inaccurate solve into shellfe::Error (MUMPS null pivots, KSP reason, true residual).
+// that turn a singular or inaccurate solve into shellfe::Error (MUMPS null pivots, KSP reason, true residual); the
+// SNES driver (snes_driver.cpp) runs the same checks after each of its KSP solves.
 #include <cmath>
 
 #include "solver_detail.h"
 
 namespace shellfe {
 
-PetscErrorCode Solver::petsc_solve(const std::vector<double> &rhs, std::vector<double> &dx, KSPConvergedReason *reason,
-                                   double *relres, PetscInt *null_pivots) {
-  PetscScalar *b;
-  const PetscScalar *xa;
+PetscErrorCode Solver::linear_solve_measures(KSP ksp, Vec b, Vec x, KSPConvergedReason *reason, double *relres,
+                                             PetscInt *null_pivots) {
   PetscFunctionBeginUser;
-  PetscCall(VecGetArray(b_, &b));
-  for (int d = 6 * node_begin_; d < 6 * node_end_; ++d) b[d - 6 * node_begin_] = rhs[d];
-  PetscCall(VecRestoreArray(b_, &b));
-  PetscCall(KSPSolve(ksp_, b_, x_sol_));
-  PetscCall(KSPGetConvergedReason(ksp_, reason));
+  PetscCall(KSPGetConvergedReason(ksp, reason));
   *null_pivots = 0;
   {
     PC pc;
     PetscBool is_lu, is_chol;
-    PetscCall(KSPGetPC(ksp_, &pc));
+    PetscCall(KSPGetPC(ksp, &pc));
     PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCLU, &is_lu));
     PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCCHOLESKY, &is_chol));
     if (is_lu || is_chol) {
@@ -34,15 +29,44 @@ PetscErrorCode Solver::petsc_solve(const std::vector<double> &rhs, std::vector<d
     }
   }
   // true relative residual of the linear system
+  Mat A;
   Vec r;
   PetscReal rn, bn;
-  PetscCall(VecDuplicate(b_, &r));
-  PetscCall(MatMult(A_, x_sol_, r));
-  PetscCall(VecAXPY(r, -1.0, b_));
+  PetscCall(KSPGetOperators(ksp, &A, NULL));
+  PetscCall(VecDuplicate(b, &r));
+  PetscCall(MatMult(A, x, r));
+  PetscCall(VecAXPY(r, -1.0, b));
   PetscCall(VecNorm(r, NORM_2, &rn));
-  PetscCall(VecNorm(b_, NORM_2, &bn));
+  PetscCall(VecNorm(b, NORM_2, &bn));
   PetscCall(VecDestroy(&r));
   *relres = bn > 0 ? rn / bn : rn;
+  PetscFunctionReturn(0);
+}
+
+std::string Solver::linear_solve_failure(KSPConvergedReason reason, double relres, PetscInt null_pivots, bool finite) {
+  const std::string rs = KSPConvergedReasons[reason];
+  if (null_pivots > 0)
+    return "singular stiffness: the direct solver found " + std::to_string((int)null_pivots) +
+           " null pivot(s); the structure is not supported against all rigid-body motions (missing supports?)";
+  if (reason < 0)
+    return "linear solver failed: KSP reason " + rs +
+           (reason == KSP_DIVERGED_PC_FAILED ? " (factorization failed: singular system / missing supports?)" : "");
+  if (!finite || !(relres < 1e-6))
+    return "linear solve inaccurate (relative residual " + std::to_string(relres) + ", KSP reason " + rs +
+           "): singular or ill-conditioned system (missing supports?) or a loose -shell_ksp_rtol";
+  return "";
+}
+
+PetscErrorCode Solver::petsc_solve(const std::vector<double> &rhs, std::vector<double> &dx, KSPConvergedReason *reason,
+                                   double *relres, PetscInt *null_pivots) {
+  PetscScalar *b;
+  const PetscScalar *xa;
+  PetscFunctionBeginUser;
+  PetscCall(VecGetArray(b_, &b));
+  for (int d = 6 * node_begin_; d < 6 * node_end_; ++d) b[d - 6 * node_begin_] = rhs[d];
+  PetscCall(VecRestoreArray(b_, &b));
+  PetscCall(KSPSolve(ksp_, b_, x_sol_));
+  PetscCall(linear_solve_measures(ksp_, b_, x_sol_, reason, relres, null_pivots));
   PetscCall(VecScatterBegin(scatter_, x_sol_, x_all_, INSERT_VALUES, SCATTER_FORWARD));
   PetscCall(VecScatterEnd(scatter_, x_sol_, x_all_, INSERT_VALUES, SCATTER_FORWARD));
   PetscCall(VecGetArrayRead(x_all_, &xa));
@@ -56,19 +80,11 @@ std::string Solver::linear_solve(const std::vector<double> &rhs, std::vector<dou
   double relres = 0;
   PetscInt null_pivots = 0;
   detail::petsc_check(petsc_solve(rhs, dx, &reason, &relres, &null_pivots), "linear solve");
-  const std::string rs = KSPConvergedReasons[reason];
-  if (null_pivots > 0)
-    throw Error("singular stiffness: the direct solver found " + std::to_string((int)null_pivots) +
-                " null pivot(s); the structure is not supported against all rigid-body motions (missing supports?)");
-  if (reason < 0)
-    throw Error("linear solver failed: KSP reason " + rs +
-                (reason == KSP_DIVERGED_PC_FAILED ? " (factorization failed: singular system / missing supports?)" : ""));
   bool finite = true;
   for (double v : dx) finite = finite && std::isfinite(v);
-  if (!finite || !(relres < 1e-6))
-    throw Error("linear solve inaccurate (relative residual " + std::to_string(relres) + ", KSP reason " + rs +
-                "): singular or ill-conditioned system (missing supports?) or a loose -shell_ksp_rtol");
-  return rs;
+  const std::string failure = linear_solve_failure(reason, relres, null_pivots, finite);
+  if (!failure.empty()) throw Error(failure);
+  return KSPConvergedReasons[reason];
 }
 
 }  // namespace shellfe

@@ -25,15 +25,47 @@ void Solver::update(const std::vector<double> &dx) {
   }
 }
 
+double Solver::constrained_residual(const std::vector<double> &r, const std::vector<double> &pv, double ck,
+                                    std::vector<double> &rr, double &gap) const {
+  double rn2 = 0;
+  gap = 0;
+  for (int d = 0; d < ndof_; ++d) {
+    if (kind_[d] == 0) {
+      rr[d] = r[d];
+      for (int s : slaves_of_[d]) rr[d] += r[s];
+      rn2 += rr[d] * rr[d];
+    } else if (kind_[d] == 1) {
+      rr[d] = pv[d] - dof_value(d);
+      gap = std::max(gap, std::abs(rr[d]));
+      rr[d] *= row_scale_ * ck;
+    } else {
+      rr[d] = dof_value(master_[d]) - dof_value(d);
+      gap = std::max(gap, std::abs(rr[d]));
+      rr[d] *= row_scale_ * ck;
+    }
+  }
+  return rn2;
+}
+
+double Solver::model_scale() const {
+  double scale_u = 0;
+  for (const Vec3 &p : X_) scale_u = std::max(scale_u, p.cwiseAbs().maxCoeff());
+  return std::max(scale_u, 1.0);
+}
+
+double Solver::residual_reference(double fe_norm, double fint_norm, double inertia_norm) const {
+  // the residual is relative to the forces present; with (almost) none (an unloaded start), relative to the force
+  // of a displacement of 1e-12 of the structure's size, so that round-off does not read as "not converged"
+  return std::max({fe_norm, fint_norm, inertia_norm, 1e-12 * row_scale_ * model_scale(), 1e-300});
+}
+
 SolveInfo Solver::newton(const std::vector<double> &fe, const std::vector<double> &pv, const Dynamic *dyn) {
   const Analysis &an = problem_.analysis;
   SolveInfo info;
   std::vector<double> fint, r(ndof_), rr(ndof_), dx, inc(ndof_, 0.0), inertia(ndof_, 0.0), a1(ndof_, 0.0);
   const double ck = dyn ? 1 - dyn->af : 1.0;
   const double cm = dyn ? (1 - dyn->am) / (dyn->beta * dyn->dt * dyn->dt) : 0.0;
-  double scale_u = 0;  // size of the structure, for the prescribed-gap test
-  for (const Vec3 &p : X_) scale_u = std::max(scale_u, p.cwiseAbs().maxCoeff());
-  scale_u = std::max(scale_u, 1.0);
+  const double scale_u = model_scale();
   // Second criterion, for loads so small that the residual reaches the round-off floor of the co-rotational
   // force (in-plane round-off ~1e-16 of the element size times the membrane stiffness): the last Newton correction
   // was negligible (< 1e-10 of the displacement scale) and the residual is small (< 1e-5).
@@ -58,25 +90,9 @@ SolveInfo Solver::newton(const std::vector<double> &fe, const std::vector<double
       }
       r[d] = fe_eff - ck * fint[d] - inertia[d];
     }
-    double rn2 = 0, gap = 0;
-    for (int d = 0; d < ndof_; ++d) {
-      if (kind_[d] == 0) {
-        rr[d] = r[d];
-        for (int s : slaves_of_[d]) rr[d] += r[s];
-        rn2 += rr[d] * rr[d];
-      } else if (kind_[d] == 1) {
-        rr[d] = pv[d] - dof_value(d);
-        gap = std::max(gap, std::abs(rr[d]));
-        rr[d] *= row_scale_ * ck;
-      } else {
-        rr[d] = dof_value(master_[d]) - dof_value(d);
-        gap = std::max(gap, std::abs(rr[d]));
-        rr[d] *= row_scale_ * ck;
-      }
-    }
-    // the residual is relative to the forces present; with (almost) none (an unloaded start), relative to the force
-    // of a displacement of 1e-12 of the structure's size, so that round-off does not read as "not converged"
-    const double ref = std::max({norm2(fe), norm2(fint), norm2(inertia), 1e-12 * row_scale_ * scale_u, 1e-300});
+    double gap = 0;
+    const double rn2 = constrained_residual(r, pv, ck, rr, gap);
+    const double ref = residual_reference(norm2(fe), norm2(fint), norm2(inertia));
     info.residual = std::sqrt(rn2) / ref;
     if (verbose_ && rank_ == 0)
       std::printf("shellfe:   newton %d  relative residual %.3e  constraint gap %.3e\n", it, info.residual, gap);
@@ -222,11 +238,11 @@ void Solver::predict(double s) {
 
 SolveInfo Solver::static_step(const std::vector<double> &fe0, const std::vector<double> &pv0,
                                const std::vector<double> &fe1, const std::vector<double> &pv1, int depth) {
-  if (depth <= 0) return newton(fe1, pv1, nullptr);
+  if (depth <= 0) return static_newton(fe1, pv1);
   const std::vector<Vec3> u0 = u_, th0 = theta_;
   const std::vector<Mat3> R0 = R_;
   try {
-    return newton(fe1, pv1, nullptr);
+    return static_newton(fe1, pv1);
   } catch (const Error &e) {
     if (std::string(e.what()).find("Newton") == std::string::npos) throw;  // only Newton failures are retried
     u_ = u0, theta_ = th0, R_ = R0;

@@ -88,6 +88,10 @@ Solver::Solver(const Problem &problem, MPI_Comm comm) : problem_(problem), comm_
 
 Solver::~Solver() {
   // destructors must not throw; errors here are ignored on purpose
+  if (snes_) (void)SNESDestroy(&snes_);
+  if (snes_ctx_ && snes_ctx_->x_eval) (void)VecDestroy(&snes_ctx_->x_eval);
+  if (snes_f_) (void)VecDestroy(&snes_f_);
+  if (snes_x_) (void)VecDestroy(&snes_x_);
   if (ksp_) (void)KSPDestroy(&ksp_);
   if (A_) (void)MatDestroy(&A_);
   if (b_) (void)VecDestroy(&b_);
@@ -190,6 +194,15 @@ void Solver::setup_petsc() {
     PetscBool predictor = tangent_reuse_ > 0 ? PETSC_TRUE : PETSC_FALSE;
     PetscCall(PetscOptionsGetBool(NULL, "shell_", "-predictor", &predictor, NULL));
     predictor_ = predictor;
+    // the static driver: the hand-written Newton (default) or PETSc's SNES (snes_driver.cpp)
+    char driver[32] = "newton";
+    PetscCall(PetscOptionsGetString(NULL, "shell_", "-nonlinear", driver, sizeof driver, NULL));
+    const std::string d = driver;
+    if (d != "newton" && d != "snes")
+      throw Error("-shell_nonlinear " + d + ": unknown static driver; allowed: newton (the hand-written Newton, default) "
+                  "or snes (PETSc SNES, options -shell_snes_...)");
+    use_snes_ = d == "snes";
+    if (use_snes_) PetscCall(setup_snes());
     PetscFunctionReturn(0);
   };
   petsc_check(setup(), "solver setup");

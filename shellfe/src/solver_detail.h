@@ -37,4 +37,21 @@ struct Solver::Dynamic {
   const std::vector<double> *v0, *a0, *fint0, *fe0;
 };
 
+// What the SNES driver's callbacks (snes_driver.cpp) share during one static solve.
+struct Solver::SnesContext {
+  const std::vector<double> *fe = nullptr, *pv = nullptr;  // the load step's targets
+  // the base configuration the SNES unknown is an increment from (rebased every iteration, snes_driver.cpp)
+  std::vector<Vec3> base_u, base_th;
+  std::vector<Mat3> base_R;
+  std::vector<double> inc, fint, r, rr;  // of the last residual evaluation
+  double residual = 0, gap = 0;          // relative residual (free rows) and constraint gap of the last evaluation
+  double tested = 0, prev_tested = 0;    // relative residuals at the last two convergence tests
+  Vec x_eval = nullptr;                  // the unknown of the last residual evaluation
+  bool eval_valid = false;               // fint above is of the current unknown relative to the current base
+  std::string linear_failure, ksp_reason;
+  PetscInt lag = 1;           // -shell_snes_lag_jacobian as configured, restored after a forced new Jacobian
+  bool restore_lag = false;   // a new Jacobian was forced (lag -2): restore `lag` once it is formed
+  PetscBool refresh = PETSC_TRUE;  // -shell_snes_lag_refresh: a new Jacobian when an iteration converges slowly
+};
+
 }  // namespace shellfe

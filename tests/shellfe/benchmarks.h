@@ -23,6 +23,28 @@ inline Problem cantilever(double L, double b, double t, double E, double nu, int
   return p;
 }
 
+// The paper's plate alone (test_nonlinear.cpp): 60 mm wide, 160 mm free height, 0.5 mm aluminium (E 7e10, nu 0.3),
+// 6 x 16 elements in the y-z plane, clamped at the bottom (node set "pile.v0"), the head ("pile.v1") moved by d in X;
+// guided: head rotation RY held; hold_z: head held in Z.
+inline Problem paper_plate(double d, bool guided, bool hold_z) {
+  Problem p;
+  p.section = {7e10, 0.3, 5e-4};
+  PlateSpec ps;  // plate in the y-z plane (normal x): u along y (width), v along z (height)
+  ps.name = "pile";
+  ps.axis_u = Eigen::Vector3d::UnitY();
+  ps.axis_v = Eigen::Vector3d::UnitZ();
+  ps.length_u = 0.06;
+  ps.length_v = 0.16;
+  ps.nu = 6;
+  ps.nv = 16;
+  add_plate(p.mesh, ps);
+  p.clamp("pile.v0");
+  p.prescribed.push_back({"pile.v1", UX, d});
+  if (hold_z) p.prescribed.push_back({"pile.v1", UZ, 0.0});
+  if (guided) p.prescribed.push_back({"pile.v1", RY, 0.0});
+  return p;
+}
+
 // Scordelis-Lo roof, quarter model: x in [0, 25] (diaphragm at x = 0, mid-span at x = 25), angle 0 (crown) to
 // 40 deg (free edge). n x n elements. Point of interest: mid-span free edge, set "A".
 inline Problem scordelis_lo(int n) {

@@ -1,5 +1,6 @@
 // Geometrically nonlinear (co-rotational) benchmarks: Sze, Liu & Lo (2004) cantilever under end shear, the
-// end-moment roll-up into a full circle (elastica), and the paper's plate with its head moved 15 mm.
+// end-moment roll-up into a full circle (elastica), and the paper's plate with its head moved 15 mm. Every test runs
+// with both static drivers: the hand-written Newton and PETSc's SNES (-shell_nonlinear newton / snes).
 #include <cstdio>
 
 #include "benchmarks.h"
@@ -7,6 +8,14 @@
 using namespace shelltest;
 
 static auto *const petsc_env = ::testing::AddGlobalTestEnvironment(new PetscEnvironment);
+
+// The static driver of the test's parameter, through the options database as a user would select it.
+class ShellNonlinear : public ::testing::TestWithParam<const char *> {
+ protected:
+  void SetUp() override { PetscOptionsSetValue(NULL, "-shell_nonlinear", GetParam()); }
+  void TearDown() override { PetscOptionsClearValue(NULL, "-shell_nonlinear"); }
+};
+INSTANTIATE_TEST_SUITE_P(Drivers, ShellNonlinear, ::testing::Values("newton", "snes"));
 
 static Vec3 mean_disp(const Solver &s, const std::string &set) {
   Vec3 m = Vec3::Zero();
@@ -16,7 +25,7 @@ static Vec3 mean_disp(const Solver &s, const std::string &set) {
 
 // Sze, Liu & Lo 2004 (Finite Elem. Anal. Des. 40:1551), cantilever strip L 10, b 1, t 0.1, E 1.2e6, nu 0, end
 // shear P = 4: tip -3.286 along the axis and 6.698 transverse (their 16 x 1 S4R mesh reference).
-TEST(ShellNonlinear, SzeCantileverEndShear) {
+TEST_P(ShellNonlinear, SzeCantileverEndShear) {
   Problem p = cantilever(10, 1, 0.1, 1.2e6, 0.0, 16, 1);
   p.analysis.nonlinear = true;
   p.analysis.steps = 10;
@@ -29,15 +38,15 @@ TEST(ShellNonlinear, SzeCantileverEndShear) {
   const SolveInfo info = s.solve_static();
   const Vec3 u = mean_disp(s, "tip");
   if (rank() == 0)
-    std::printf("Sze cantilever P = 4 (16x1, %d steps, %d Newton its): u = %.4f (ref -3.286, %.2f %%), w = %.4f (ref 6.698, %.2f %%)\n",
-                info.steps, info.iterations, u.x(), 100 * (u.x() / -3.286 - 1), u.z(), 100 * (u.z() / 6.698 - 1));
+    std::printf("[%s] Sze cantilever P = 4 (16x1, %d steps, %d Newton its): u = %.4f (ref -3.286, %.2f %%), w = %.4f (ref 6.698, %.2f %%)\n",
+                GetParam(), info.steps, info.iterations, u.x(), 100 * (u.x() / -3.286 - 1), u.z(), 100 * (u.z() / 6.698 - 1));
   EXPECT_NEAR(u.x() / -3.286, 1.0, 0.01);
   EXPECT_NEAR(u.z() / 6.698, 1.0, 0.01);
 }
 
 // The same problem in one load step that Newton cannot do in 8 iterations: with cutbacks the step is halved until
 // it converges, and the answer is the same benchmark value; without cutbacks it fails with a clear error.
-TEST(ShellNonlinear, SzeCantileverWithCutbacks) {
+TEST_P(ShellNonlinear, SzeCantileverWithCutbacks) {
   Problem p = cantilever(10, 1, 0.1, 1.2e6, 0.0, 16, 1);
   p.analysis.nonlinear = true;
   p.analysis.steps = 1;
@@ -55,13 +64,13 @@ TEST(ShellNonlinear, SzeCantileverWithCutbacks) {
   Solver s(p, PETSC_COMM_WORLD);
   const SolveInfo info = s.solve_static();
   const Vec3 u = mean_disp(s, "tip");
-  if (rank() == 0) std::printf("Sze cantilever in 1 step with cutbacks: %d Newton its, u = %.4f, w = %.4f\n", info.iterations, u.x(), u.z());
+  if (rank() == 0) std::printf("[%s] Sze cantilever in 1 step with cutbacks: %d Newton its, u = %.4f, w = %.4f\n", GetParam(), info.iterations, u.x(), u.z());
   EXPECT_NEAR(u.x() / -3.286, 1.0, 0.01);
   EXPECT_NEAR(u.z() / 6.698, 1.0, 0.01);
 }
 
 // Modified Newton (tangent kept for up to 4 iterations): same benchmark answer.
-TEST(ShellNonlinear, SzeCantileverModifiedNewton) {
+TEST_P(ShellNonlinear, SzeCantileverModifiedNewton) {
   Problem p = cantilever(10, 1, 0.1, 1.2e6, 0.0, 16, 1);
   p.analysis.nonlinear = true;
   p.analysis.steps = 10;
@@ -75,14 +84,14 @@ TEST(ShellNonlinear, SzeCantileverModifiedNewton) {
   Solver s(p, PETSC_COMM_WORLD);
   const SolveInfo info = s.solve_static();
   const Vec3 u = mean_disp(s, "tip");
-  if (rank() == 0) std::printf("Sze cantilever, modified Newton: %d iterations, u = %.4f, w = %.4f\n", info.iterations, u.x(), u.z());
+  if (rank() == 0) std::printf("[%s] Sze cantilever, modified Newton: %d iterations, u = %.4f, w = %.4f\n", GetParam(), info.iterations, u.x(), u.z());
   EXPECT_NEAR(u.x() / -3.286, 1.0, 0.01);
   EXPECT_NEAR(u.z() / 6.698, 1.0, 0.01);
 }
 
 // End moment M = 2 pi E I / L bends the strip into a full circle: the tip comes back to the root with its
 // rotation 2 pi (identity); at half the moment the tip is at x = 0, z = -2 L / pi (half circle).
-TEST(ShellNonlinear, EndMomentRollUp) {
+TEST_P(ShellNonlinear, EndMomentRollUp) {
   const double L = 10, b = 1, t = 0.1, E = 1.2e6, I = b * t * t * t / 12, Mfull = 2 * M_PI * E * I / L;
   Problem p = cantilever(L, b, t, E, 0.0, 20, 1);
   p.analysis.nonlinear = true;
@@ -100,9 +109,9 @@ TEST(ShellNonlinear, EndMomentRollUp) {
   const Vec3 x = s.positions()[s.node_set("tip")[0]] - s.reference_coordinates()[s.node_set("root")[0]];
   const Mat3 Rt = s.rotations()[s.node_set("tip")[0]];
   if (rank() == 0)
-    std::printf("roll-up (20x1, 20 steps): half moment tip at (%.4f, %.4f) (ref 0, %.4f); full moment tip - root = (%.2e, %.2e, %.2e), "
+    std::printf("[%s] roll-up (20x1, 20 steps): half moment tip at (%.4f, %.4f) (ref 0, %.4f); full moment tip - root = (%.2e, %.2e, %.2e), "
                 "|R - I| = %.2e, %d Newton its in the last 10 steps\n",
-                xh.x(), xh.z(), -2 * L / M_PI, x.x(), x.y(), x.z(), (Rt - Mat3::Identity()).norm(), info.iterations);
+                GetParam(), xh.x(), xh.z(), -2 * L / M_PI, x.x(), x.y(), x.z(), (Rt - Mat3::Identity()).norm(), info.iterations);
   EXPECT_LT(std::abs(xh.x()), 0.005 * L);
   EXPECT_NEAR(xh.z(), -2 * L / M_PI, 0.005 * L);
   EXPECT_LT(x.norm(), 0.005 * L);  // back at the root within 0.5 % of the length
@@ -122,21 +131,7 @@ TEST(ShellNonlinear, EndMomentRollUp) {
 // force is dominated by the membrane force, F ~ E t b (sqrt(L^2 + d^2) - L) / L * d / sqrt(L^2 + d^2) (a string
 // estimate; checked within 10 %).
 static double head_force(bool guided, bool hold_z, bool nonlinear, int steps) {
-  Problem p;
-  p.section = {7e10, 0.3, 5e-4};
-  PlateSpec ps;  // plate in the y-z plane (normal x): u along y (width), v along z (height)
-  ps.name = "pile";
-  ps.axis_u = Vec3::UnitY();
-  ps.axis_v = Vec3::UnitZ();
-  ps.length_u = 0.06;
-  ps.length_v = 0.16;
-  ps.nu = 6;
-  ps.nv = 16;
-  add_plate(p.mesh, ps);
-  p.clamp("pile.v0");
-  p.prescribed.push_back({"pile.v1", UX, 0.015});
-  if (hold_z) p.prescribed.push_back({"pile.v1", UZ, 0.0});
-  if (guided) p.prescribed.push_back({"pile.v1", RY, 0.0});
+  Problem p = paper_plate(0.015, guided, hold_z);
   p.analysis.nonlinear = nonlinear;
   p.analysis.steps = steps;
   Solver s(p, PETSC_COMM_WORLD);
@@ -144,7 +139,7 @@ static double head_force(bool guided, bool hold_z, bool nonlinear, int steps) {
   return s.reaction("pile.v1")(UX);
 }
 
-TEST(ShellNonlinear, PaperPlateHeadMoved15mm) {
+TEST_P(ShellNonlinear, PaperPlateHeadMoved15mm) {
   const double E = 7e10, nu = 0.3, t = 5e-4, b = 0.06, L = 0.16, d = 0.015;
   const double EI_beam = E * t * t * t * b / 12, EI_plate = EI_beam / (1 - nu * nu);
   const double Lc = std::sqrt(L * L + d * d), string = E * t * b * (Lc - L) / L * d / Lc;

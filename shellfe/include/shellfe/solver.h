@@ -12,12 +12,16 @@
 // Linear or co-rotational nonlinear according to problem.analysis.nonlinear. Linear systems are solved with a KSP
 // under the options prefix "shell_" (default -shell_ksp_type preonly -shell_pc_type lu
 // -shell_pc_factor_mat_solver_type mumps, set only when the user gave none of these).
+// Static solves use the hand-written Newton (nonlinear_driver.cpp) or, with -shell_nonlinear snes, a PETSc SNES under
+// the same prefix (snes_driver.cpp; -shell_snes_monitor, -shell_snes_lag_jacobian, ... apply).
 // Errors (bad input, singular system, Newton failure) throw shellfe::Error on every rank.
 #pragma once
 #include <mpi.h>
 #include <petscksp.h>
+#include <petscsnes.h>
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -130,12 +134,29 @@ class Solver {
   void element_state(int e, std::array<Vec3, 4> &u, std::array<Mat3, 4> &R) const;
   Vec24 element_linear_dofs(int e) const;
   SolveInfo newton(const std::vector<double> &fe, const std::vector<double> &pv, const Dynamic *dyn);
+  // One static load step's equilibrium: newton() or, with -shell_nonlinear snes, snes_newton() (snes_driver.cpp).
+  SolveInfo static_newton(const std::vector<double> &fe, const std::vector<double> &pv);
+  SolveInfo snes_newton(const std::vector<double> &fe, const std::vector<double> &pv);
+  PetscErrorCode setup_snes();
+  PetscErrorCode snes_set_state(Vec x);  // the configuration of the SNES unknown x (snes_driver.cpp)
+  // What both drivers share: the residual rr of the equations with the constraint rows from r = f_ext - f_int (free
+  // rows, slaves added to their masters; constraint rows row_scale ck (value gap)); returns the squared norm of
+  // the free rows and sets gap to the largest constraint gap.
+  double constrained_residual(const std::vector<double> &r, const std::vector<double> &pv, double ck,
+                              std::vector<double> &rr, double &gap) const;
+  double model_scale() const;  // largest coordinate (at least 1), the scale of the gap and correction tests
+  double residual_reference(double fe_norm, double fint_norm, double inertia_norm) const;
   SolveInfo solve_static_ramp(int steps);  // solve_static without its retry
   // Static load step from (fe0, pv0) to (fe1, pv1); on Newton failure retried as two halves, `depth` times.
   SolveInfo static_step(const std::vector<double> &fe0, const std::vector<double> &pv0, const std::vector<double> &fe1,
                         const std::vector<double> &pv1, int depth);
   void update(const std::vector<double> &dx);
   std::string linear_solve(const std::vector<double> &rhs, std::vector<double> &dx);
+  // The checks after a KSP solve of both drivers: KSP reason, MUMPS null pivots, true relative residual; and the
+  // message of a failed check (empty: the solve is fine).
+  static PetscErrorCode linear_solve_measures(KSP ksp, Vec b, Vec x, KSPConvergedReason *reason, double *relres,
+                                              PetscInt *null_pivots);
+  static std::string linear_solve_failure(KSPConvergedReason reason, double relres, PetscInt null_pivots, bool finite);
   PetscErrorCode petsc_solve(const std::vector<double> &rhs, std::vector<double> &dx, KSPConvergedReason *reason,
                              double *relres, PetscInt *null_pivots);
   void check_comm_consistency(double v) const;
@@ -182,6 +203,13 @@ class Solver {
   bool have_conv_ = false, have_inc_ = false, predicted_ = false;
   std::vector<Vec3> conv_u_, conv_th_, inc_u_, inc_w_;  // state after the last static solve, its increment
   std::vector<Mat3> conv_R_;
+  // -shell_nonlinear snes: the SNES, its residual and unknown, and what its callbacks share (snes_driver.cpp)
+  struct SnesContext;
+  friend struct SnesCallbacks;
+  bool use_snes_ = false;
+  SNES snes_ = nullptr;
+  Vec snes_f_ = nullptr, snes_x_ = nullptr;
+  std::unique_ptr<SnesContext> snes_ctx_;
   bool verbose_ = false;
   double row_scale_ = 1;  // diagonal of the constraint rows (mean element stiffness diagonal)
 };
