@@ -24,8 +24,8 @@
 // convergence (-shell_tangent_refresh_ratio) has no SNES option; the update hook forces a new Jacobian (lag -2, then
 // the lag again) when an iteration reduced the residual by less than the ratio (-shell_snes_lag_refresh 0: off,
 // PETSc's fixed schedule alone). The take-back of a correction with a kept tangent that made the residual grow
-// (-shell_tangent_reuse_persists) is not reproduced; PETSc's answer to such a step is a line search
-// (-shell_snes_linesearch_type bt).
+// (-shell_tangent_reuse_persists) is shellfe's line search (a SNESLINESEARCHSHELL, line_search below); PETSc's
+// own (-shell_snes_linesearch_type basic: the full step without it; bt: backtracking on ||F||) are selectable.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -81,10 +81,11 @@ struct SnesCallbacks {
     PetscFunctionReturn(0);
   }
 
-  static PetscErrorCode jacobian(SNES, Vec x, Mat, Mat, void *ctx) {
+  static PetscErrorCode jacobian(SNES snes, Vec x, Mat, Mat, void *ctx) {
     Solver &s = *static_cast<Solver *>(ctx);
     std::vector<double> f;
     PetscFunctionBeginUser;
+    PetscCall(SNESGetIterationNumber(snes, &s.snes_ctx_->jacobian_iter));
     PetscCall(s.snes_set_state(x));  // x = 0 after the rebase (newtonls): the base configuration
     try {
       s.internal(f, true, 1, 0);  // assembles the tangent into A_, the SNES's Jacobian
@@ -140,6 +141,43 @@ struct SnesCallbacks {
     PetscFunctionReturn(0);
   }
 
+  // shellfe's line search (a SNESLINESEARCHSHELL): the full Newton step, taken back when it was made with a kept
+  // (lagged) Jacobian, the Jacobian persists across solves, and the free residual grew (as the hand-written
+  // driver's take-back): the iterate stays, and the update hook forms a new Jacobian for the next iteration because
+  // the residual did not fall. PETSc's own line searches judge the step by ||F|| and cannot know which Jacobian
+  // made it.
+  static PetscErrorCode line_search(SNESLineSearch ls, void *ctx) {
+    Solver &s = *static_cast<Solver *>(ctx);
+    Solver::SnesContext &c = *s.snes_ctx_;
+    SNES snes;
+    Vec X, F, Y, W, G;
+    PetscReal xnorm, fnorm, ynorm;
+    PetscInt it;
+    PetscFunctionBeginUser;
+    PetscCall(SNESLineSearchGetSNES(ls, &snes));
+    PetscCall(SNESLineSearchGetVecs(ls, &X, &F, &Y, &W, &G));
+    PetscCall(SNESGetIterationNumber(snes, &it));
+    PetscCall(VecWAXPY(W, -1.0, Y, X));
+    PetscCall(SNESComputeFunction(snes, W, G));
+    if (c.jacobian_iter != it && c.persists && c.residual > c.tested) {
+      if (s.verbose_ && s.rank_ == 0) std::printf("shellfe:   correction with the kept Jacobian taken back\n");
+      c.residual = c.tested, c.gap = c.tested_gap;  // of X, which stays
+      c.eval_valid = false;
+      c.taken_back = true;
+      PetscCall(SNESLineSearchGetNorms(ls, &xnorm, &fnorm, &ynorm));
+      PetscCall(SNESLineSearchSetNorms(ls, xnorm, fnorm, 0.0));
+    } else {
+      PetscCall(VecCopy(W, X));
+      PetscCall(VecCopy(G, F));
+      PetscCall(VecNorm(X, NORM_2, &xnorm));
+      PetscCall(VecNorm(F, NORM_2, &fnorm));
+      PetscCall(VecNorm(Y, NORM_2, &ynorm));
+      PetscCall(SNESLineSearchSetNorms(ls, xnorm, fnorm, ynorm));
+    }
+    PetscCall(SNESLineSearchSetReason(ls, SNES_LINESEARCH_SUCCEEDED));
+    PetscFunctionReturn(0);
+  }
+
   // The hand-written Newton's test (nonlinear_driver.cpp), on the last evaluation (the accepted point).
   static PetscErrorCode converged(SNES snes, PetscInt it, PetscReal, PetscReal, PetscReal, SNESConvergedReason *reason,
                                   void *ctx) {
@@ -151,7 +189,9 @@ struct SnesCallbacks {
     PetscCall(SNESGetTolerances(snes, &atol, &rtol, &stol, &maxit, &maxf));
     *reason = SNES_CONVERGED_ITERATING;
     c.prev_tested = it == 0 ? 0.0 : c.tested;
-    c.tested = c.residual;
+    c.tested = c.residual, c.tested_gap = c.gap;
+    const bool taken_back = c.taken_back;
+    c.taken_back = false;
     const double scale_u = s.model_scale();
     if (s.verbose_ && s.rank_ == 0)
       std::printf("shellfe:   snes %d  relative residual %.3e  constraint gap %.3e\n", (int)it, c.residual, c.gap);
@@ -166,7 +206,7 @@ struct SnesCallbacks {
     // the round-off floor: the last correction (x, after the rebase the step of this iteration) below 1e-10 of
     // the displacement scale, not counting the first correction
     bool negligible = false;
-    if (it >= 2) {
+    if (it >= 2 && !taken_back) {
       Vec x;
       const PetscScalar *a;
       double dmax = 0, umax = 0;
@@ -226,13 +266,17 @@ PetscErrorCode Solver::setup_snes() {
   PetscCall(SNESSetUpdate(snes_, SnesCallbacks::update));
   PetscCall(SNESSetConvergenceTest(snes_, SnesCallbacks::converged, this, NULL));
   PetscCall(SNESSetTolerances(snes_, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT, an.max_iter, 1000000000));
-  // the full Newton step, as the hand-written driver (PETSc's default for newtonls is bt)
+  // the full Newton step with the take-back, as the hand-written driver (PETSc's default for newtonls is bt, which
+  // fails on the benchmarks: bench/results.md); -shell_snes_linesearch_type basic: the full step alone
   PetscCall(SNESGetLineSearch(snes_, &ls));
-  PetscCall(SNESLineSearchSetType(ls, SNESLINESEARCHBASIC));
+  PetscCall(SNESLineSearchSetType(ls, SNESLINESEARCHSHELL));
+  PetscCall(SNESLineSearchShellSetUserFunc(ls, SnesCallbacks::line_search, this));
   // modified Newton of the shellfe options, as PETSc's lag (the PETSc options below override)
   const bool modified = an.nonlinear && tangent_reuse_ > 0;
   PetscCall(SNESSetLagJacobian(snes_, modified ? tangent_reuse_ + 1 : 1));
-  PetscCall(SNESSetLagJacobianPersists(snes_, modified && tangent_persists_ ? PETSC_TRUE : PETSC_FALSE));
+  snes_ctx_->persists = modified && tangent_persists_ ? PETSC_TRUE : PETSC_FALSE;
+  PetscCall(PetscOptionsGetBool(NULL, "shell_", "-snes_lag_jacobian_persists", &snes_ctx_->persists, NULL));
+  PetscCall(SNESSetLagJacobianPersists(snes_, snes_ctx_->persists));
   PetscCall(SNESGetKSP(snes_, &ksp));
   PetscCall(KSPSetPostSolve(ksp, SnesCallbacks::post_solve, this));
   PetscCall(SNESSetFromOptions(snes_));

@@ -46,11 +46,15 @@ struct Solver::SnesContext {
   std::vector<double> inc, fint, r, rr;  // of the last residual evaluation
   double residual = 0, gap = 0;          // relative residual (free rows) and constraint gap of the last evaluation
   double tested = 0, prev_tested = 0;    // relative residuals at the last two convergence tests
+  double tested_gap = 0;                 // constraint gap at the last convergence test
+  PetscInt jacobian_iter = -1;           // the SNES iteration at which the Jacobian was last formed
+  bool taken_back = false;               // the line search took this iteration's correction back
   Vec x_eval = nullptr;                  // the unknown of the last residual evaluation
   bool eval_valid = false;               // fint above is of the current unknown relative to the current base
   std::string linear_failure, ksp_reason;
   PetscInt lag = 1;           // -shell_snes_lag_jacobian as configured, restored after a forced new Jacobian
   bool restore_lag = false;   // a new Jacobian was forced (lag -2): restore `lag` once it is formed
+  PetscBool persists = PETSC_FALSE;  // the lagged Jacobian persists across solves (-snes_lag_jacobian_persists)
   PetscBool refresh = PETSC_TRUE;  // -shell_snes_lag_refresh: a new Jacobian when an iteration converges slowly
 };
 

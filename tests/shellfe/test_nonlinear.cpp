@@ -163,3 +163,20 @@ TEST_P(ShellNonlinear, PaperPlateHeadMoved15mm) {
     EXPECT_NEAR(nl_held / (string + lin), 1.0, 0.10);
   }
 }
+
+// An unknown static driver is refused with the option, the value and what is allowed.
+TEST(ShellNonlinearDriver, UnknownDriverIsRefused) {
+  Problem p = cantilever(10, 1, 0.1, 1.2e6, 0.0, 4, 1);
+  p.analysis.nonlinear = true;
+  PetscOptionsSetValue(NULL, "-shell_nonlinear", "trust");
+  try {
+    Solver s(p, PETSC_COMM_WORLD);
+    ADD_FAILURE() << "no error for -shell_nonlinear trust";
+  } catch (const Error &e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("-shell_nonlinear trust"), std::string::npos) << m;
+    EXPECT_NE(m.find("newton"), std::string::npos) << m;
+    EXPECT_NE(m.find("snes"), std::string::npos) << m;
+  }
+  PetscOptionsClearValue(NULL, "-shell_nonlinear");
+}
