@@ -61,6 +61,14 @@ inline void fix(shellfe::Problem &p, const std::string &set, std::initializer_li
   for (int d : dofs) p.prescribed.push_back({set, d, 0.0});
 }
 
+// Fixture of tests that run with both static drivers (the hand-written Newton and PETSc's SNES), selected through
+// the options database as a user would: INSTANTIATE_TEST_SUITE_P(Drivers, SUITE, ::testing::Values("newton", "snes")).
+class StaticDriverTest : public ::testing::TestWithParam<const char *> {
+ protected:
+  void SetUp() override { PetscOptionsSetValue(NULL, "-shell_nonlinear", GetParam()); }
+  void TearDown() override { PetscOptionsClearValue(NULL, "-shell_nonlinear"); }
+};
+
 inline int rank() {
   int r;
   MPI_Comm_rank(MPI_COMM_WORLD, &r);

@@ -9,12 +9,7 @@ using namespace shelltest;
 
 static auto *const petsc_env = ::testing::AddGlobalTestEnvironment(new PetscEnvironment);
 
-// The static driver of the test's parameter, through the options database as a user would select it.
-class ShellNonlinear : public ::testing::TestWithParam<const char *> {
- protected:
-  void SetUp() override { PetscOptionsSetValue(NULL, "-shell_nonlinear", GetParam()); }
-  void TearDown() override { PetscOptionsClearValue(NULL, "-shell_nonlinear"); }
-};
+class ShellNonlinear : public StaticDriverTest {};
 INSTANTIATE_TEST_SUITE_P(Drivers, ShellNonlinear, ::testing::Values("newton", "snes"));
 
 static Vec3 mean_disp(const Solver &s, const std::string &set) {

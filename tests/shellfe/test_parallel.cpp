@@ -1,6 +1,6 @@
 // Parallel consistency: the solver on all ranks of MPI_COMM_WORLD gives the same displacements as the serial solver
 // (PETSC_COMM_SELF, run on every rank) to solver tolerance; tied plate heads (two plates side by side) carry twice
-// the force of one plate. Registered with 1, 2 and 4 ranks.
+// the force of one plate. Registered with 1, 2 and 4 ranks; every test runs with both static drivers.
 #include <cstdio>
 
 #include "benchmarks.h"
@@ -8,6 +8,9 @@
 using namespace shelltest;
 
 static auto *const petsc_env = ::testing::AddGlobalTestEnvironment(new PetscEnvironment);
+
+class ShellParallel : public StaticDriverTest {};
+INSTANTIATE_TEST_SUITE_P(Drivers, ShellParallel, ::testing::Values("newton", "snes"));
 
 static double max_diff(const std::vector<Vec3> &a, const std::vector<Vec3> &b) {
   double m = 0;
@@ -34,9 +37,9 @@ static void compare(const Problem &p, const char *name) {
   EXPECT_LT(dr, 1e-8 * r);
 }
 
-TEST(ShellParallel, LinearScordelisLoSameAsSerial) { compare(scordelis_lo(8), "Scordelis-Lo 8x8 linear"); }
+TEST_P(ShellParallel, LinearScordelisLoSameAsSerial) { compare(scordelis_lo(8), "Scordelis-Lo 8x8 linear"); }
 
-TEST(ShellParallel, NonlinearCantileverSameAsSerial) {
+TEST_P(ShellParallel, NonlinearCantileverSameAsSerial) {
   Problem p = cantilever(10, 1, 0.1, 1.2e6, 0.0, 16, 2);
   p.analysis.nonlinear = true;
   p.analysis.steps = 4;
@@ -50,7 +53,7 @@ TEST(ShellParallel, NonlinearCantileverSameAsSerial) {
 
 // Two piles (normal x, at x = 0 and x = 0.06) with the heads tied in ux; only pile A's head is driven. Each plate
 // alone needs F1 for the same head motion, so the pair must need 2 F1, and both heads must move together.
-TEST(ShellParallel, TiedHeadsOfTwoPlates) {
+TEST_P(ShellParallel, TiedHeadsOfTwoPlates) {
   auto build = [](bool pair) {
     Problem p;
     p.section = {7e10, 0.3, 5e-4};
