@@ -24,6 +24,11 @@ double student_t_like_normal(double z, int nu) {
          (3 * z7 + 19 * z5 + 17 * z3 - 15 * z) / (384 * n * n * n);
 }
 
+// The one guard of a fitted strength against packing scatter, for a single effect and for a pair's second one:
+// |strength| above the Student-t factor zs (student_t_like_normal) times the larger of its packing-equivalent
+// strength and its standard error.
+bool stands_out(double s, double s_pack, double s_std, double zs) { return std::abs(s) > zs * std::max(s_pack, s_std); }
+
 }  // namespace
 
 
@@ -159,20 +164,27 @@ void ClosureAnalysis::fit_pair(ClosureResult& res, const Eigen::MatrixXd& A, con
   int best_j = -1;
   double best_lin = 1e300;
   Eigen::Vector2d s_lin;
+  std::string refused;
   for (const auto& c : res.candidates) {
     const int j = column(c.name);
     if (j == i1 || c.signature_snr < setup_.search.signature_snr_min) continue;
     Eigen::Vector2d s = solve(j, w0, Eigen::Vector2d::Zero());
-    // the second strength must stand out of packing scatter as a single effect's must
-    if (std::abs(s[1]) <= zs * std::max(c.s_pack, c.s_std)) continue;
     Eigen::MatrixXd M(A.rows(), 2);
     M.col(0) = A.col(i1);
     M.col(1) = A.col(j);
+    // the second strength must stand out of packing scatter as a single effect's must: the same guard and factor
+    if (!stands_out(s[1], c.s_pack, c.s_std, zs)) {
+      refused += std::string(refused.empty() ? "" : "; ") + c.name + " " + format_number(s[1]) + " against " +
+                 format_number(zs) + " x " + format_number(std::max(c.s_pack, c.s_std));
+      continue;
+    }
     const double chi2_lin = (w0 - M * s).squaredNorm();
     if (chi2_lin < best_lin) { best_lin = chi2_lin; best_j = j; s_lin = s; }
   }
+  const std::string refused_note =
+      refused.empty() ? std::string() : "; refused by the strength guard (linearised joint strength): " + refused;
   if (best_j < 0) {
-    res.pair_message = "no second candidate stands out of its packing scatter jointly with " + first.name;
+    res.pair_message = "no second candidate stands out of its packing scatter jointly with " + first.name + refused_note;
     return;
   }
   const EffectSpec& second = setup_.effects[best_j];
@@ -199,12 +211,13 @@ void ClosureAnalysis::fit_pair(ClosureResult& res, const Eigen::MatrixXd& A, con
   if (res.chi2_after - chi2_best <= pen) {
     res.pair_message = first.name + " with " + second.name + " (chi2 " + format_number(chi2_best) +
                        ") does not beat " + first.name + " alone (chi2 " + format_number(res.chi2_after) +
-                       ") by more than the penalty " + format_number(pen) + " of one more strength: not added";
+                       ") by more than the penalty " + format_number(pen) + " of one more strength: not added" +
+                       refused_note;
     return;
   }
   res.pair_message = first.name + " with " + second.name + ": chi2 " + format_number(res.chi2_after) + " -> " +
                      format_number(chi2_best) + ", more than the penalty " + format_number(pen) +
-                     " of one more strength: both added";
+                     " of one more strength: both added" + refused_note;
   res.best = first.name + "+" + second.name;
   res.s_fit = s_best[0];
   res.added = {{first.name, first.var, first.unit, s_best[0]}, {second.name, second.var, second.unit, s_best[1]}};
@@ -314,9 +327,10 @@ ClosureResult ClosureAnalysis::run() {
   // (z = 2: 95.4 %; K = 3 gives 4.53, K = 5 gives 2.87): with K = 3 a single unseen packing otherwise passes
   // for an effect (measured: 300 particles, a no-effect control "explained" by rolling friction at 3.9 s_pack).
   const double zs = student_t_like_normal(setup_.search.strength_z, static_cast<int>(setup_.search.seeds.size()) - 1);
+  res.strength_factor = zs;
   for (size_t i = 0; i < res.candidates.size() && top.size() < 2; ++i)
     if (res.candidates[i].delta_ic < 0.0 && res.candidates[i].signature_snr >= setup_.search.signature_snr_min &&
-        std::abs(res.candidates[i].s_lin) > zs * std::max(res.candidates[i].s_pack, res.candidates[i].s_std))
+        stands_out(res.candidates[i].s_lin, res.candidates[i].s_pack, res.candidates[i].s_std, zs))
       top.push_back(i);
   if (top.empty())
     return no_effect("no candidate explains more of the residual than DEM scatter would (criterion, and strength "

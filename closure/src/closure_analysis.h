@@ -69,6 +69,8 @@ struct ClosureResult {
   double chi2_before = 0, chi2_after = 0;
   int n = 0;                        // compared entries
   double noise_limit = 0;           // chi2 counted as noise: n + z sqrt(2n)
+  double strength_factor = 0;       // the guard of a strength against packing scatter (single and second effect):
+                                    // |s| > factor x max(s_pack, s_std), the Student-t quantile of K-1 dof at z
   std::vector<Candidate> candidates;  // ranked best first
   Eigen::VectorXd joint_strengths;    // all candidates at once (linearised, unconstrained), catalog order
   Prediction before, after;

@@ -56,7 +56,7 @@ std::string substitute_names(const std::string& s, const std::map<std::string, s
 }
 
 void walk(const std::string& file, std::map<std::string, std::string>& vars, std::set<std::string>& seen,
-          std::set<std::string>& unresolved) {
+          std::set<std::string>& unresolved, std::map<std::string, std::string>& defaults) {
   if (!seen.insert(file).second) return;
   std::ifstream in(file);
   if (!in) throw ClosureError(file + ": cannot read (an input of the model, needed for the cache key)");
@@ -69,7 +69,10 @@ void walk(const std::string& file, std::map<std::string, std::string>& vars, std
       // an index variable's first definition is its default (a -var on the command line comes first)
       std::string name, style, value;
       ls >> name >> style >> value;
-      if (style == "index" && !value.empty() && !vars.count(name)) vars[name] = substitute_names(value, vars);
+      if (style != "index" || value.empty()) continue;
+      const std::string v = substitute_names(value, vars);
+      defaults.emplace(name, v);
+      if (!vars.count(name)) vars[name] = v;
       continue;
     }
     if (word != "include") continue;
@@ -79,17 +82,18 @@ void walk(const std::string& file, std::map<std::string, std::string>& vars, std
     if (arg.rfind("${out}/", 0) == 0) continue;
     std::string path = substitute_names(arg, vars);
     if (path.find('$') != std::string::npos) unresolved.insert(path);
-    else walk(path, vars, seen, unresolved);
+    else walk(path, vars, seen, unresolved, defaults);
   }
 }
 
 }  // namespace
 
 std::set<std::string> input_closure(const std::string& input, const std::map<std::string, std::string>& vars,
-                                    std::set<std::string>& unresolved) {
+                                    std::set<std::string>& unresolved, std::map<std::string, std::string>* defaults) {
   std::set<std::string> seen;
-  std::map<std::string, std::string> v = vars;
-  walk(input, v, seen, unresolved);
+  std::map<std::string, std::string> v = vars, d;
+  walk(input, v, seen, unresolved, d);
+  if (defaults) *defaults = d;
   return seen;
 }
 

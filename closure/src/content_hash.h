@@ -28,8 +28,11 @@ class ContentHash {
 
 // The input file and, recursively, every file it includes ("include PATH" lines, with ${var} and $var replaced
 // from `vars`). Paths that still hold an unknown variable are returned in `unresolved`. Includes of
-// ${out}/... are files the run itself writes (from the hashed inputs) and are skipped.
+// ${out}/... are files the run itself writes (from the hashed inputs) and are skipped. `defaults` (if given) gets
+// every index variable's default in these files: its first "variable NAME index VALUE" (the value a run without
+// -var NAME takes), with the variables substituted as above.
 std::set<std::string> input_closure(const std::string& input, const std::map<std::string, std::string>& vars,
-                                    std::set<std::string>& unresolved);
+                                    std::set<std::string>& unresolved,
+                                    std::map<std::string, std::string>* defaults = nullptr);
 
 }  // namespace closure

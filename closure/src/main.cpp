@@ -26,6 +26,7 @@
 #include "model_runner.h"
 #include "report.h"
 #include "setup_config.h"
+#include "shown_path.h"
 #include "synthetic_data.h"
 
 using namespace closure;
@@ -74,7 +75,7 @@ double parse_double(const std::string& opt, const std::string& v) {
 
 Options parse(int argc, char** argv) {
   Options o;
-  for (int i = 0; i < argc; ++i) o.command_line += (i ? " " : "") + std::string(argv[i]);
+  o.command_line = shown_command_line(argc, argv);
   if (argc < 2) usage("no mode given");
   o.mode = argv[1];
   if (o.mode != "run" && o.mode != "validate" && o.mode != "check-data" && o.mode != "predict")
@@ -198,11 +199,11 @@ int predict_mode(const Options& o) {
   }
   std::string strengths_line, sets_line;
   for (const auto& kv : strengths) strengths_line += " " + kv.first + "=" + format_number(kv.second);
-  for (const auto& kv : o.sets) sets_line += " " + kv.first + "=" + kv.second;
+  for (const auto& kv : o.sets) sets_line += " " + kv.first + "=" + shown_value(kv.second);
   std::ofstream f(o.out + "/prediction.csv");
   if (!f) throw ClosureError(o.out + "/prediction.csv: cannot write");
-  f << "# dspile-closure predict: " << setup.name << " (" << o.setup << ")\n"
-    << "# model: " << (o.baseline ? "baseline (no effects)" : "fitted, from " + o.report) << ";"
+  f << "# dspile-closure predict: " << setup.name << " (" << shown_path(o.setup) << ")\n"
+    << "# model: " << (o.baseline ? "baseline (no effects)" : "fitted, from " + shown_path(o.report)) << ";"
     << (strengths_line.empty() ? " no effect strengths" : " strengths" + strengths_line) << "\n"
     << "# overrides (--set):" << (sets_line.empty() ? " none" : sets_line) << "\n# packings (seeds):";
   for (long s : setup.search.seeds) f << " " << s;
@@ -228,12 +229,12 @@ int predict_mode(const Options& o) {
   Json strengths_json = Json::object();
   for (const auto& kv : strengths) strengths_json[kv.first] = number_or_null(kv.second);
   Json sets_json = Json::object();
-  for (const auto& kv : o.sets) sets_json[kv.first] = kv.second;
+  for (const auto& kv : o.sets) sets_json[kv.first] = shown_value(kv.second);
   Json params = Json::object();
-  for (const auto& kv : setup.params) params[kv.first] = kv.second;
+  for (const auto& kv : setup.params) params[kv.first] = shown_value(kv.second);
   write_json(o.out + "/prediction.json",
-             Json{{"setup", setup.name}, {"setup_file", o.setup}, {"command", o.command_line},
-                  {"model", o.baseline ? "baseline" : "fitted"}, {"report", o.report}, {"effects", effects},
+             Json{{"setup", setup.name}, {"setup_file", shown_path(o.setup)}, {"command", o.command_line},
+                  {"model", o.baseline ? "baseline" : "fitted"}, {"report", shown_path(o.report)}, {"effects", effects},
                   {"strengths", strengths_json}, {"overrides", sets_json}, {"params", params},
                   {"seeds", setup.search.seeds}, {"porosity", porosity}, {"abscissa_end", number_or_null(x_end)},
                   {"runs_done", runner.runs_done()}, {"runs_reused", runner.runs_reused()}});

@@ -53,6 +53,14 @@ std::string tail_of(const std::string& path, size_t n) {
   return s.size() > n ? "..." + s.substr(s.size() - n) : s;
 }
 
+// Two -var values are the same when they are the same text or the same number ("0", "0.0" and "-0" are).
+bool same_value(const std::string& a, const std::string& b) {
+  if (a == b) return true;
+  char *ea = nullptr, *eb = nullptr;
+  const double x = std::strtod(a.c_str(), &ea), y = std::strtod(b.c_str(), &eb);
+  return ea != a.c_str() && !*ea && eb != b.c_str() && !*eb && x == y;
+}
+
 }  // namespace
 
 std::string format_number(double v) {
@@ -99,9 +107,16 @@ std::string ModelRunner::key(const RunRequest& r) const {
   ContentHash h;
   h.add("binary:" + binary_hash_);
   std::set<std::string> unresolved;
+  std::map<std::string, std::string> defaults;   // the inputs' index defaults; "" where two inputs disagree
   for (const auto& in : setup_.hashed_inputs) {
-    std::set<std::string> files = input_closure(in, r.vars, unresolved);
+    std::map<std::string, std::string> d;
+    std::set<std::string> files = input_closure(in, r.vars, unresolved, &d);
     for (const auto& f : files) h.add_file(f);
+    for (const auto& kv : d) {
+      auto it = defaults.find(kv.first);
+      if (it == defaults.end()) defaults.emplace(kv.first, kv.second);
+      else if (!same_value(it->second, kv.second)) it->second.clear();
+    }
   }
   if (!unresolved.empty()) {
     std::string list;
@@ -109,7 +124,14 @@ std::string ModelRunner::key(const RunRequest& r) const {
     throw ClosureError("cache key: include paths with unknown variables:" + list +
                        " (give those variables in [params] so every include can be hashed)");
   }
-  for (const auto& kv : r.vars) h.add(kv.first + "=" + kv.second);
+  // Only the variables that change the physics: a variable at its inputs' default is the run without it (the
+  // catalog effects at strength 0 are), so a run keeps its key when the catalog is restricted (--set effects=...),
+  // extended, or a strength is given as 0. A variable the inputs give no default keys by its value, as before.
+  for (const auto& kv : r.vars) {
+    auto d = defaults.find(kv.first);
+    if (d != defaults.end() && !d->second.empty() && same_value(d->second, kv.second)) continue;
+    h.add(kv.first + "=" + kv.second);
+  }
   h.add("command:" + setup_.command);
   return h.hex();
 }

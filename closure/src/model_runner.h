@@ -1,5 +1,6 @@
 // Runs the model through lmp, side by side (a pool of `jobs` runs), each run in its own cache folder keyed by
-// the hash of its inputs, its -var values, its seed and the lmp binary. A folder is only published (renamed to
+// the hash of its inputs, its -var values other than those at the inputs' own defaults (a catalog effect at
+// strength 0 is the run without it), its seed and the lmp binary. A folder is only published (renamed to
 // its key) when the run ended well and wrote its output, so a killed or failed run is never reused.
 #pragma once
 #include <map>

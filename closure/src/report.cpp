@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "closure_error.h"
+#include "shown_path.h"
 
 namespace closure {
 
@@ -92,11 +93,11 @@ void write_report(const std::string& out_dir, const Setup& setup, const Measured
   // ---- JSON ----
   Json j;
   j["setup"] = setup.name;
-  j["setup_file"] = setup.file;
-  j["data"] = ctx.data_file;
+  j["setup_file"] = shown_path(setup.file);
+  j["data"] = shown_path(ctx.data_file);
   j["command"] = ctx.tool_command;
   j["params"] = Json::object();
-  for (const auto& kv : setup.params) j["params"][kv.first] = kv.second;
+  for (const auto& kv : setup.params) j["params"][kv.first] = shown_value(kv.second);
   j["seeds"] = setup.search.seeds;
   j["abscissa"] = setup.abscissa_data + " [" + setup.abscissa_unit + "]";
   j["compared_range_end"] = jnum(cmp.x_cut());
@@ -105,6 +106,7 @@ void write_report(const std::string& out_dir, const Setup& setup, const Measured
   j["chi2_before"] = jnum(r.chi2_before);
   j["chi2_after"] = jnum(r.chi2_after);
   j["noise_limit_chi2"] = jnum(r.noise_limit);
+  j["strength_guard_factor"] = r.strength_factor > 0 ? jnum(r.strength_factor) : Json(nullptr);
   j["verdict"] = r.verdict;
   j["message"] = r.message;
   j["effect_added"] = r.best;
@@ -160,8 +162,8 @@ void write_report(const std::string& out_dir, const Setup& setup, const Measured
   // ---- Markdown ----
   std::ofstream m(out_dir + "/closure_report.md");
   m << "# Closure report: " << setup.name << "\n\n"
-    << "- data: `" << ctx.data_file << "`\n- command: `" << ctx.tool_command << "`\n- model parameters:";
-  for (const auto& kv : setup.params) m << " " << kv.first << "=" << kv.second;
+    << "- data: `" << shown_path(ctx.data_file) << "`\n- command: `" << ctx.tool_command << "`\n- model parameters:";
+  for (const auto& kv : setup.params) m << " " << kv.first << "=" << shown_value(kv.second);
   m << "\n- packings (seeds):";
   for (long s : setup.search.seeds) m << " " << s;
   m << "\n- compared: " << r.n << " entries up to " << num(cmp.x_cut()) << " " << setup.abscissa_unit

@@ -2,9 +2,11 @@
 """A stand-in for lmp in the closure tool's own tests: takes lmp's command line (-in FILE -var NAME VALUE ...),
 writes ${out}/triaxial.csv with the columns of inputs/in.triaxial from a closed-form curve whose effect signatures
 are known exactly (linear in each strength), plus a smooth packing-to-packing scatter chosen by the seed.
-It tests the tool's logic (alignment, noise model, signatures, ranking, fit), not the physics.
+It tests the tool's logic (alignment, noise model, signatures, ranking, fit), not the physics. With the environment
+variable FAKE_LMP_COUNTER set, every run appends a line to that file (the tests count the runs really made).
 `curve` is the closed form itself: the tests compare the tool's predictions with it (run_fake_checks.py)."""
 import math
+import os
 import random
 import sys
 
@@ -58,6 +60,10 @@ def main(args):
             i += 2 if args[i] in ('-in', '-log', '-screen') else 1
     if 'out' not in v:
         sys.exit('fake_lmp: ERROR: -var out missing')
+    # the tests count the model runs the tool really starts (cache reuse): one line per run, its variables
+    if os.environ.get('FAKE_LMP_COUNTER'):
+        with open(os.environ['FAKE_LMP_COUNTER'], 'a') as f:
+            f.write(' '.join('%s=%s' % kv for kv in sorted(v.items()) if kv[0] != 'out') + '\n')
     # Every run writes ${out}/packing.data with the porosity its preparation gives; a run given `prepare read` (set-ups
     # with prepare_output: run_fake_checks.py makes one) takes the porosity of its packing, and a denser packing is
     # stronger. Without `prepare` (the other set-ups) the curves are as before and the porosity column reads 0.4.

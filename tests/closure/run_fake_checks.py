@@ -5,11 +5,16 @@
 2. data without an effect get none, nor does a residual within noise;  3. an effect outside the catalog ends unexplained; a hidden variable that acts
    in the preparation (fake_triaxial.cfg with a preparation stage) is applied to the truth run's preparation and the report states the
    truth's and the baseline's porosity;
-4. a repeated analysis computes nothing (cache), a changed include file or model binary recomputes everything.
+4. a repeated analysis computes nothing (cache), a changed include file or model binary recomputes everything; a
+   restricted catalog or a strength given as 0 reuses the runs (counted by fake_lmp), a changed strength does not;
+5. the strength guard is the Student-t quantile of K-1 degrees of freedom (computed here by integrating the t
+   density), for the single effect and for a pair's second one;
+6. the reports name paths relative to the working directory (the repository top here), not the machine's folders.
 
 usage: run_fake_checks.py DSPILE_CLOSURE   (the dspile-closure executable)
 """
 import json
+import math
 import os
 import shutil
 import subprocess
@@ -26,8 +31,31 @@ SMALL = ['--set', 'N=300', '--set', 'eps_end=0.10', '--jobs', '2', '--set', 'sea
 CLOSURE = None   # the dspile-closure executable (command line)
 
 
+def runs_made():
+    """model runs fake_lmp has made so far (its FAKE_LMP_COUNTER file)"""
+    f = os.environ['FAKE_LMP_COUNTER']
+    return sum(1 for _ in open(f)) if os.path.exists(f) else 0
+
+
+def student_t_quantile(z, nu):
+    """q with P(|T| <= q) = P(|Z| <= z) for Student's t with nu degrees of freedom: the t density integrated by
+    Simpson's rule, bisection on q (independent of the tool's series)"""
+    c = math.exp(math.lgamma((nu + 1) / 2) - math.lgamma(nu / 2)) / math.sqrt(nu * math.pi)
+    pdf = lambda x: c * (1 + x * x / nu) ** (-(nu + 1) / 2)
+
+    def mass(q, n=2000):
+        h = q / n
+        return 2 * h / 3 * sum((1 if i in (0, n) else 4 if i % 2 else 2) * pdf(i * h) for i in range(n + 1))
+    want, lo, hi = math.erf(z / math.sqrt(2)), 0.0, 50.0
+    for _ in range(50):
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if mass(mid) < want else (lo, mid)
+    return (lo + hi) / 2
+
+
 def tool(args, out):
-    r = subprocess.run([CLOSURE] + args + ['--out', out], capture_output=True, text=True)
+    # run from the repository top, as doc/closure.md does (the reports name paths relative to it)
+    r = subprocess.run([CLOSURE] + args + ['--out', out], capture_output=True, text=True, cwd=TOP)
     rep = os.path.join(out, 'closure_report.json')
     return r, (json.load(open(rep)) if os.path.exists(rep) else None)
 
@@ -36,6 +64,7 @@ def main():
     global CLOSURE
     CLOSURE = arguments(__doc__, ('closure', {'help': 'the dspile-closure executable'})).closure
     tmp = tempfile.mkdtemp(prefix='closure_fake_')
+    os.environ['FAKE_LMP_COUNTER'] = os.path.join(tmp, 'fake_lmp_runs.log')
     cfg = os.path.join(HERE, 'fake_triaxial.cfg')
     cache = os.path.join(tmp, 'cache')
     base = ['validate', '--setup', cfg, '--cache', cache, '--grid', '0.25'] + SMALL
@@ -47,10 +76,30 @@ def main():
               rep and 'named %s, strength %s, chi2 %.3g -> %.3g' % (rep['effect_added'], rep['strength_fitted'],
                                                                      rep['chi2_before'], rep['chi2_after']) or r.stderr[-500:],
               show=True)
+    # the guard of a strength against packing scatter: the Student-t quantile of K - 1 degrees of freedom at the
+    # normal z = 2's two-sided confidence (s_pack is estimated from the K packings); the tool's series is within
+    # 1 % of it for 3 or more degrees of freedom
+    rep = json.load(open(os.path.join(tmp, 'shape_rolling', 'closure_report.json')))
+    K = len(SMALL[-1].split('=')[1].split())
+    t_ref = student_t_quantile(2.0, K - 1)
+    check('strength guard: the Student-t quantile of K-1 = %d degrees of freedom (%.4f by integration)' % (K - 1, t_ref),
+          rep.get('strength_guard_factor') is not None and abs(rep['strength_guard_factor'] / t_ref - 1) < 0.01,
+          'tool %s' % rep.get('strength_guard_factor'), show=True)
     r, rep = tool(base + ['--effect', 'none', '--seed', '10079'], os.path.join(tmp, 'none'))
     check('control gets no effect', r.returncode == 0 and rep and rep['validation']['passed'],
           rep and 'verdict %s, chi2 %.3g, noise level %.3g' % (rep['verdict'], rep['chi2_before'],
                                                               rep['noise_limit_chi2']) or r.stderr[-500:], show=True)
+    # the set-up was given by its absolute path and lies inside the working directory (the repository top): the
+    # report names it, the data, the inputs and the program relative to it; the repository's folder is nowhere in it
+    md = open(os.path.join(tmp, 'none', 'closure_report.md')).read() if rep else ''
+    program = os.path.relpath(CLOSURE, TOP) if CLOSURE.startswith(TOP + os.sep) else 'build/closure/dspile-closure'
+    check('report paths relative to the working directory (set-up, data, inputs, program); the repository folder '
+          'not named', rep and rep['setup_file'] == 'tests/closure/fake_triaxial.cfg' and
+          rep['params']['input'] == 'inputs/in.triaxial' and rep['command'].startswith(program + ' validate ') and
+          ' --setup tests/closure/fake_triaxial.cfg ' in rep['command'] and
+          TOP + os.sep not in json.dumps(rep) and TOP + os.sep not in md,
+          rep and 'setup_file %s, input %s, command %s' % (rep['setup_file'], rep['params']['input'],
+                                                           rep['command'][:70]) or r.stderr[-500:], show=True)
     r, rep = tool(base + ['--effect', 'hidden:eff_xkratio', '--strength', '0.6', '--seed', '10091'],
                   os.path.join(tmp, 'hidden'))
     check('out-of-catalog effect ends unexplained', r.returncode == 0 and rep and rep['validation']['passed'],
@@ -93,6 +142,17 @@ def main():
           rep and 'added %s, chi2 %.4g -> single %.4g -> pair %.4g' % (
               ', '.join('%s %.4g' % (e['name'], e['strength']) for e in rep['effects_added']), rep['chi2_before'],
               rep['chi2_single_effect'], rep['chi2_after']) or r.stderr[-500:], show=True)
+    # the second effect passed the single effect's guard: its linearised joint strength (the pair fit's first
+    # point) above the same Student-t factor times its packing-equivalent strength and standard error
+    second = rep and rep['pair_tried'] and [c for c in rep['candidates'] if c['name'] == rep['pair_tried']][0]
+    check('pair: the second effect passed the single effect\'s Student-t guard (%.4f)' % t_ref,
+          second and rep.get('strength_guard_factor') is not None and
+          abs(rep['strength_guard_factor'] / t_ref - 1) < 0.01 and
+          abs(rep['pair_points'][0]['strength_2']) > rep['strength_guard_factor'] * max(
+              second['strength_packing_equivalent'], second['strength_std_error']),
+          second and '%s %.4g > %s x max(%.4g, %.4g)' % (
+              second['name'], rep['pair_points'][0]['strength_2'], rep.get('strength_guard_factor'),
+              second['strength_packing_equivalent'], second['strength_std_error']) or r.stderr[-500:], show=True)
     r, rep = tool(pair, os.path.join(tmp, 'pair_single'))
     check('the same data with one effect only: one effect added, the rest unexplained',
           rep and len(rep['effects_added']) == 1 and rep['verdict'] == 'partly_explained' and rep['pair_points'] == [],
@@ -169,15 +229,13 @@ def main():
 
     def predict(args, out):
         r = subprocess.run([CLOSURE, 'predict'] + args + ['--out', out, '--cache', cache] + SMALL,
-                           capture_output=True, text=True)
+                           capture_output=True, text=True, cwd=TOP)
         pj = os.path.join(out, 'prediction.json')
         if r.returncode or not os.path.exists(pj):
             return r, None, None
         rows = [row for row in csvmod.DictReader(l for l in open(os.path.join(out, 'prediction.csv'))
                                                  if not l.startswith('#'))]
         return r, json.load(open(pj)), rows
-
-    K = len(SMALL[-1].split('=')[1].split())
 
     seeds = [int(x) for x in SMALL[-1].split('=')[1].split()]
 
@@ -244,6 +302,32 @@ def main():
         check('predict, bad arguments (%s): a clear error' % name,
               r.returncode == 1 and pj is None and 'ERROR' in r.stderr and want in r.stderr,
               r.stderr.strip().splitlines()[0] if r.stderr.strip() else 'exit %d' % r.returncode, show=True)
+
+    # cache keys: only the variables that change the physics. The analyses above ran the baseline and the shape
+    # probe (0.1) on the six packings with the full catalog (every other effect variable given as 0); a restricted
+    # catalog, or a strength given as 0, must reuse those runs, and fake_lmp must not be started at all
+    def fitted_report(name, strengths):
+        folder = os.path.join(tmp, name)
+        os.makedirs(folder, exist_ok=True)
+        json.dump({'strengths_after': strengths}, open(os.path.join(folder, 'closure_report.json'), 'w'))
+        return folder
+    for name, args, want_runs in (
+            ('baseline, catalog restricted to shape_rolling', ['--baseline', '--set', 'effects=shape_rolling'], 0),
+            ('shape 0.1, catalog restricted to shape and stiffness',
+             ['--report', fitted_report('rep_shape', {'eff_shape': 0.1}),
+              '--set', 'effects=shape_rolling,contact_stiffness'], 0),
+            ('shape 0.1 with stiffness given as 0',
+             ['--report', fitted_report('rep_shape_stiff0', {'eff_shape': 0.1, 'eff_stiff': 0.0})], 0),
+            ('shape 0.100001 (a changed strength)',
+             ['--report', fitted_report('rep_shape_changed', {'eff_shape': 0.100001})], K),
+            ('the baseline at p_conf 50001 Pa (a changed parameter)', ['--baseline', '--set', 'p_conf=50001'], K)):
+        n0 = runs_made()
+        r, pj, rows = predict(['--setup', cfg] + args, os.path.join(tmp, 'pred_key'))
+        made = runs_made() - n0
+        check('cache key: %s: %d model runs made (%s)' % (name, want_runs, 'all reused' if want_runs == 0 else 'rerun'),
+              pj and made == want_runs and pj['runs_done'] == want_runs and pj['runs_reused'] == K - want_runs,
+              pj and 'fake_lmp started %d times; done %d reused %d' % (made, pj['runs_done'], pj['runs_reused'])
+              or r.stderr[-500:], show=True)
 
     # cache: the same analysis again runs nothing
     r, rep = tool(base + ['--effect', 'none', '--seed', '10079'], os.path.join(tmp, 'none_again'))
