@@ -11,6 +11,7 @@
 
 #include "comm.h"
 #include "error.h"
+#include "interface_stiffness_model.h"
 #include "neighbor.h"
 #include "shell_couple_log.h"
 #include "shell_couple_nodal_forces.h"
@@ -135,6 +136,9 @@ void FixShellCouple::init() {
         meshes_.bind(lmp, options_.mesh_ids, fe_mesh(), faces_, groupbit, options_.stl_prefix);
     if (!why.empty()) fail(why, false);
   }
+  // Every run: the contact model's tables may have been redefined since the last one.
+  const std::string why = bind_interface_stiffness(lmp, meshes_.taps(), options_.mesh_ids, options_.stiffness);
+  if (!why.empty()) fail(why, false);
   if (!started_) {
     state_.start_step = update->ntimestep;
     started_ = true;

@@ -30,7 +30,7 @@ std::string add_contacts_to_nodes(const std::vector<ShellMeshContactTap *> &taps
       double wk[3];
       dspile::coupling::stiffness_weights(w, wk);
       double kn = 0, kt = 0;
-      if (with_k && c.k_secant > 0) stiffness.of_contact(c.k_secant, kn, kt);
+      if (with_k && c.k_secant > 0) stiffness.of_contact(c.k_secant, static_cast<int>(p), c.atom_type, kn, kt);
       for (int j = 0; j < 3; ++j) {
         const int m = def.fe_node(c.tri, j);
         for (int d = 0; d < 3; ++d) local[3 * m + d] += w[j] * c.f[d];

@@ -49,12 +49,17 @@ class Words {
   char **arg_;
 };
 
-// interface_stiffness none | secant RATIO | hertz RATIO | contact KN KT; returns the words used after the keyword.
+// interface_stiffness none | model | secant RATIO | hertz RATIO | contact KN KT; returns the words used after the
+// keyword. `model` is bound to the contact model at init (interface_stiffness_model.h).
 int parse_stiffness(const Words &w, int i, InterfaceStiffness &k) {
   w.need(i, 1, "interface_stiffness");
   const std::string v = w.text(i + 1);
   k = InterfaceStiffness();
   if (v == "none") return 1;
+  if (v == "model") {
+    k.law = InterfaceStiffness::Law::Model;
+    return 1;
+  }
   if (v == "secant" || v == "hertz") {
     w.need(i, 2, "interface_stiffness secant/hertz");
     k.law = v == "secant" ? InterfaceStiffness::Law::Secant : InterfaceStiffness::Law::Hertz;
@@ -68,7 +73,7 @@ int parse_stiffness(const Words &w, int i, InterfaceStiffness &k) {
     k.kt = w.number(i + 3, "interface_stiffness contact KT", 0);
     return 3;
   }
-  illegal("interface_stiffness '" + v + "' (allowed: none, secant RATIO, hertz RATIO, contact KN KT)");
+  illegal("interface_stiffness '" + v + "' (allowed: none, model, secant RATIO, hertz RATIO, contact KN KT)");
 }
 
 }  // namespace

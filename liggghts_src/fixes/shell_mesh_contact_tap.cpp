@@ -44,6 +44,7 @@ void ShellMeshContactTap::add_particle_contribution(int ip, double *frc, double 
   c.tri = iTri;
   c.tri_id = fix_mesh->triMesh()->id(iTri);
   c.atom_tag = atom->tag[ip];
+  c.atom_type = atom->type[ip];
   const double *x = atom->x[ip];
   for (int k = 0; k < 3; ++k) {
     c.f[k] = -frc[k];

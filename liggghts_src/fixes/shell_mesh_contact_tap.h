@@ -16,14 +16,15 @@ namespace LAMMPS_NS {
 
 class ShellMeshContactTap : public MeshModule {
  public:
-  // One record per contact: local triangle index, force on the wall [N] (3), contact point [m] (3), unit contact
-  // normal (3) and secant normal stiffness |F.n| / overlap [N/m] (0 without overlap).
+  // One record per contact: local triangle index, the particle's atom type, force on the wall [N] (3), contact
+  // point [m] (3), unit contact normal (3) and secant normal stiffness |F.n| / overlap [N/m] (0 without overlap).
   // The atom tag and the triangle's global id give the contacts an order that does not depend on how LIGGGHTS
   // stores the mesh elements (their local order differs after read_restart).
   struct Contact {
     int tri;
     int tri_id;
     int atom_tag;
+    int atom_type;
     double f[3];
     double c[3];
     double n[3];

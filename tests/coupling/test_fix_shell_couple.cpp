@@ -218,6 +218,75 @@ run 300)");
   EXPECT_LT(sumF[2], 0.0);
 }
 
+// interface_stiffness model: the stiffness sent is the contact model's own. Six grains held still (no integrator)
+// with an overlap of 10 um on the rigid plate, rrlinear contacts without dashpots: per contact kn = pi R Emod
+// (ball-facet, doc/rrlinear.md) and kt = kn / kratio with the kratio of the particle-wall pair (2.5; the
+// particle-particle pair has another value, 1.5, which must not be used). Contact normal = z: per node the z
+// stiffness carries kn, x and y carry kt.
+TEST(FixShellCouple, ModelInterfaceStiffnessIsTheContactModelsOwn) {
+  const double kEmod = 1e6;         // [Pa]
+  const double kRatioWall = 2.5;    // kn / ks of the particle-wall pair (types 1, 2)
+  const double kRatioGrains = 1.5;  // of the particle-particle pair (types 1, 1)
+  const double kOverlap = 1e-5;     // [m]
+  MockOptions opt;
+  opt.k = 1e30;  // rigid plate
+  MockPartner partner({base_plate()}, opt);
+  Registered reg("rigid_model", &partner);
+  LammpsSession s(MPI_COMM_WORLD, /*verbose=*/true);
+  char buf[4096];
+  std::snprintf(buf, sizeof buf, R"(units si
+atom_style granular
+atom_modify map array
+boundary f f f
+newton off
+communicate single vel yes
+processors * 1 1
+region box block 0 0.02 0 0.02 -0.005 0.02 units box
+create_box 2 box
+neighbor 0.0005 bin
+neigh_modify delay 0
+fix m_emod all property/global effectiveModulus peratomtypepair 2 %g %g %g %g
+fix m_kratio all property/global normalToShearStiffnessRatio peratomtypepair 2 %g %g %g %g
+fix m_fric all property/global coefficientFriction peratomtypepair 2 0.5 0.5 0.5 0.5
+pair_style gran model rrlinear tangential history
+pair_coeff * *
+timestep 1e-5
+fix cpl all shell/couple partner inprocess rigid_model every 10 stl_prefix shell_couple_test_ interface_stiffness model
+fix base all mesh/surface/stress file shell_couple_test_base.stl type 2 reference_point 0 0 0
+fix wall all wall/gran model rrlinear tangential history mesh n_meshes 1 meshes base
+)",
+                kEmod, kEmod, kEmod, kEmod, kRatioGrains, kRatioWall, kRatioWall, kRatioGrains);
+  s.commands(buf);
+  const double xy[6][2] = {{0.0031, 0.0047}, {0.0072, 0.0039}, {0.0093, 0.0135}, {0.0137, 0.0052}, {0.0166, 0.0121}, {0.0113, 0.0171}};
+  for (auto &p : xy) {
+    char line[200];
+    std::snprintf(line, sizeof line, "create_atoms 1 single %.6g %.6g %.17g units box", p[0], p[1], kRadius - kOverlap);
+    s.command(line);
+  }
+  s.commands(R"(set atom * diameter 0.002 density 2500
+run 10)");
+  LAMMPS_NS::FixShellCouple *cplfix = coupling_fix(s);
+  ASSERT_NE(cplfix, nullptr);
+  ASSERT_EQ(cplfix->last_exchange_step(), 10);
+  const std::vector<double> &K = cplfix->last_stiffness();
+  ASSERT_EQ(K.size(), 3u * 25u);
+  EXPECT_EQ(partner.last_stiffness(), K);
+  const double kn = M_PI * kRadius * kEmod;  // [N/m]
+  double ksum[3] = {0, 0, 0};
+  int loaded = 0;
+  for (std::size_t m = 0; m < K.size() / 3; ++m) {
+    for (int d = 0; d < 3; ++d) ksum[d] += K[3 * m + d];
+    if (K[3 * m + 2] == 0) continue;
+    ++loaded;
+    EXPECT_NEAR(K[3 * m + 0], K[3 * m + 2] / kRatioWall, 1e-12 * K[3 * m + 2]) << "node " << m;
+    EXPECT_NEAR(K[3 * m + 1], K[3 * m + 2] / kRatioWall, 1e-12 * K[3 * m + 2]) << "node " << m;
+  }
+  EXPECT_GE(loaded, 6);
+  EXPECT_NEAR(ksum[2], 6 * kn, 1e-9 * 6 * kn);
+  EXPECT_NEAR(ksum[0], 6 * kn / kRatioWall, 1e-9 * 6 * kn);
+  EXPECT_NEAR(ksum[1], 6 * kn / kRatioWall, 1e-9 * 6 * kn);
+}
+
 TEST(FixShellCouple, AveragedForcesAreTheMeanOfLiggghtsTotalsOverTheInterval) {
   MockOptions opt;
   opt.k = 1e30;  // rigid plate
