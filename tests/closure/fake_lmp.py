@@ -4,8 +4,10 @@ writes ${out}/triaxial.csv with the columns of inputs/in.triaxial from a closed-
 are known exactly (linear in each strength), plus a smooth packing-to-packing scatter chosen by the seed.
 It tests the tool's logic (alignment, noise model, signatures, ranking, fit), not the physics.
 `curve` is the closed form itself: the tests compare the tool's predictions with it (run_fake_checks.py)."""
+import argparse
 import math
 import random
+import re
 import sys
 
 
@@ -47,15 +49,23 @@ def porosity_made(v):
     return 0.386 + 0.3 * (float(v.get('fric_prep', 0.1)) + float(v.get('eff_dens', 0.0)) - 0.1)
 
 
+def command_line(args):
+    """lmp's command line as far as the stand-in reads it: the -var pairs as a dict; -in, -log, -screen and any
+    other word (lmp's other switches) are accepted and not used"""
+    ap = argparse.ArgumentParser(prog='fake_lmp.py', description=__doc__, allow_abbrev=False)
+    # a value such as -1e-05 is a value, not a switch: argparse's own test takes only -1 and -0.5 for numbers
+    ap._negative_number_matcher = re.compile(r'^-\.?\d')
+    ap.add_argument('-in', dest='input', help='the input file (not read: the curve is closed-form)')
+    ap.add_argument('-log', help='log file (none written)')
+    ap.add_argument('-screen', help='screen file (none written)')
+    ap.add_argument('-var', nargs=2, action='append', default=[], metavar=('NAME', 'VALUE'),
+                    help='an index variable of the input')
+    a, _ = ap.parse_known_args(args)
+    return dict(a.var)
+
+
 def main(args):
-    v = {}
-    i = 0
-    while i < len(args):
-        if args[i] == '-var':
-            v[args[i + 1]] = args[i + 2]
-            i += 3
-        else:
-            i += 2 if args[i] in ('-in', '-log', '-screen') else 1
+    v = command_line(args)
     if 'out' not in v:
         sys.exit('fake_lmp: ERROR: -var out missing')
     # Every run writes ${out}/packing.data with the porosity its preparation gives; a run given `prepare read` (set-ups
