@@ -1,5 +1,5 @@
-# Unit tests (GoogleTest, run in-process) and regression tests (lmp / shellfe runs checked by a program),
-# all registered with CTest. Each subfolder belongs to one part of the code:
+# Unit tests (GoogleTest, run in-process) and regression tests (lmp / shellfe runs checked by a pytest module,
+# doc/testing.md), all registered with CTest. Each subfolder belongs to one part of the code:
 #   contact/   rrlinear contact model          fixes/    damping, servo cell, measurement sphere
 #   shellfe/   shell FE benchmarks             triaxial/ density and triaxial regression runs
 #   inputs/    the inputs' variable tables (check_variables) and their bad values

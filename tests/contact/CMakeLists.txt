@@ -7,14 +7,10 @@ target_compile_definitions(contact_rrlinear PRIVATE
 target_compile_options(contact_rrlinear PRIVATE -Wno-deprecated-declarations -Wno-register)
 
 # lmp runs through run_lmp_ascii.sh (see there why).
-dspile_add_run_test(NAME contact_rrlinear_bad_input
-  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/support/expect_error.py
-          ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.table --
-          bash ${CMAKE_CURRENT_SOURCE_DIR}/run_lmp_ascii.sh $<TARGET_FILE:lmp> {input}
+dspile_add_bad_input_test(NAME contact_rrlinear_bad_input TABLE ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.table
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_lmp_ascii.sh $<TARGET_FILE:lmp> {input}
   LABELS contact quick)
 
 # 1 vs 2 MPI ranks, contacts across processor boundaries (check_ranks.py).
-dspile_add_run_test(NAME contact_rrlinear_ranks
-  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_ranks.py
-          ${CMAKE_CURRENT_SOURCE_DIR}/data/in.settle_on_plate ${CMAKE_CURRENT_SOURCE_DIR}/data
+dspile_add_pytest(NAME contact_rrlinear_ranks FILE ${CMAKE_CURRENT_SOURCE_DIR}/check_ranks.py
   PROCESSORS 2 LABELS contact)

@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """Coupled runs of lmp with the mock structure executable (spawned and MPMD), checked from outside.
 
 Cases:
@@ -16,18 +15,15 @@ Cases:
                   file and the last restart file written before (step 10) are intact, and that restart file
                   continues a coupled run.
 
-usage: run_coupled_cases.py MOCK_EXECUTABLE   (lmp and mpiexec from DSPILE_LMP / DSPILE_MPIEXEC)
-A case that does not end within 120 s is a failure (a hang), not a timing assertion.
+usage: python3 -m pytest run_coupled_cases.py --mock MOCK_EXECUTABLE   (lmp and mpiexec from DSPILE_LMP /
+DSPILE_MPIEXEC). A case that does not end within 120 s is a failure (a hang), not a timing assertion.
 """
 import os
 import shlex
-import sys
-import tempfile
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
-from dspile_checks import LMP, MPIEXEC, check, exit_code, failures, run as run_guarded  # noqa: E402
+import pytest
 
-MOCK = sys.argv[1]
+from dspile_checks import LMP, MPIEXEC, need, option, run as run_guarded
 PLATE = '--plate base 0.002 0.002 -0.0005 0.016 0 0 0 0.016 0 4 4 0.001 1'
 GUARD = 120.0  # [s] a run that does not end by then hangs
 
@@ -99,110 +95,166 @@ def spawn_cmd(d, inp, np=2):
     return MPIEXEC + ['-np', str(np), LMP, '-in', inp]
 
 
-def spawn_partner(args):
-    return f'partner spawn {MOCK} args "{args}"'
+@pytest.fixture(scope='module')
+def mock(request):
+    need(LMP, 'DSPILE_LMP')
+    return option(request.config, 'mock', 'the mock structure executable')
 
 
-def case_spawn_vs_mpmd(d):
-    # Nodes much stiffer than the contacts (1e4 vs 100 N/m): the staggered quasi-static exchange is stable.
-    mock_args = f'--k 1e4 {PLATE}'
-    s = os.path.join(d, 'spawn')
-    m = os.path.join(d, 'mpmd')
-    os.makedirs(s)
-    os.makedirs(m)
-    inp_s = write_input(s, 'in.spawn', spawn_partner(mock_args + ' --record forces.txt'))
+@pytest.fixture(scope='module')
+def work(tmp_path_factory):
+    return str(tmp_path_factory.mktemp('coupled_cases'))
+
+
+def spawn_partner(mock, args):
+    return f'partner spawn {mock} args "{args}"'
+
+
+def case_dir(work, name):
+    c = os.path.join(work, name)
+    os.makedirs(c)
+    return c
+
+
+# Nodes much stiffer than the contacts (1e4 vs 100 N/m): the staggered quasi-static exchange is stable.
+MOCK_ARGS = f'--k 1e4 {PLATE}'
+# The grains weigh on the plate: 49 particles of 2 mm at 2500 kg/m3.
+WEIGHT = 49 * 2500 * 4 / 3 * 3.141592653589793 * 1e-9 * 9.81   # [N]
+
+
+def mean_fz(out):
+    """the mean sent vertical force over the last 50 exchanges (printed MEANFZ lines)"""
+    return [float(l.split()[1]) for l in out.splitlines() if l.startswith('MEANFZ')]
+
+
+@pytest.fixture(scope='module')
+def spawn_vs_mpmd(mock, work):
+    """49 grains settle on the spring plate, 2 DEM ranks, the mock spawned and MPMD: for each launch (exit code,
+    output, folder)"""
+    s, m = case_dir(work, 'spawn'), case_dir(work, 'mpmd')
+    inp_s = write_input(s, 'in.spawn', spawn_partner(mock, MOCK_ARGS + ' --record forces.txt'))
     rc_s, out_s, t_s = run(spawn_cmd(s, inp_s), s)
     inp_m = write_input(m, 'in.mpmd', 'partner mpmd')
-    rc_m, out_m, t_m = run(MPIEXEC + ['-np', '2', LMP, '-in', inp_m, ':', '-np', '1', MOCK] + shlex.split(mock_args) +
+    rc_m, out_m, t_m = run(MPIEXEC + ['-np', '2', LMP, '-in', inp_m, ':', '-np', '1', mock] + shlex.split(MOCK_ARGS) +
                            ['--record', 'forces.txt'], m)
-    check('spawn run', rc_s == 0, out_s[-1500:])
-    check('mpmd run', rc_m == 0, out_m[-1500:])
-    if rc_s != 0 or rc_m != 0:
-        return
+    print(f'spawn {t_s:.1f} s, mpmd {t_m:.1f} s')
+    return {'spawn': (rc_s, out_s, s), 'mpmd': (rc_m, out_m, m)}
+
+
+@pytest.fixture(scope='module')
+def settled(spawn_vs_mpmd):
+    """both launches ended cleanly: their thermo lines and the forces the structure recorded"""
+    for k, (rc, out, _) in spawn_vs_mpmd.items():
+        assert rc == 0, f'{k} run failed (exit {rc}):\n' + out[-1500:]
+    (_, out_s, s), (_, out_m, m) = spawn_vs_mpmd['spawn'], spawn_vs_mpmd['mpmd']
     th_s, th_m = thermo_lines(out_s), thermo_lines(out_m)
     rec_s = open(os.path.join(s, 'forces.txt')).read().splitlines()
     rec_m = open(os.path.join(m, 'forces.txt')).read().splitlines()
-    print(f'     spawn {t_s:.1f} s, mpmd {t_m:.1f} s; {len(th_s)} thermo lines, {len(rec_s)} exchanges')
-    print('     last thermo line: ' + th_s[-1])
-    check('spawn and mpmd thermo identical', len(th_s) == 11 and th_s == th_m,
-          f'\nspawn: {th_s[-2:]}\nmpmd:  {th_m[-2:]}')
-    check('structure saw identical forces', len(rec_s) == 250 and rec_s == rec_m, f'{rec_s[-1:]} vs {rec_m[-1:]}')
-    # The grains weigh on the plate: 49 particles of 2 mm at 2500 kg/m3. Resting, the sent force balances their
-    # weight; the contacts still ring slightly after each exchange, so compare the mean over the last 50 exchanges.
-    weight = 49 * 2500 * 4 / 3 * 3.141592653589793 * 1e-9 * 9.81
-    mean = [float(l.split()[1]) for l in out_s.splitlines() if l.startswith('MEANFZ')]
-    check('mean force printed', len(mean) == 1, out_s[-500:])
-    if mean:
-        print(f'     mean sent Fz (steps 2010-2500) {mean[0]:.6g} N, weight {weight:.6g} N')
-        check('sent force balances the weight of the resting grains', abs(mean[0] + weight) < 0.01 * weight,
-              f'{mean[0]} vs {-weight}')
-    fz = float(th_s[-1].split()[5])
+    print(f'{len(th_s)} thermo lines, {len(rec_s)} exchanges; last thermo line: ' + th_s[-1])
+    return th_s, th_m, rec_s, rec_m, out_s
+
+
+@pytest.mark.parametrize('launch', ['spawn', 'mpmd'])
+def test_run_ends_cleanly(spawn_vs_mpmd, launch):
+    rc, out, _ = spawn_vs_mpmd[launch]
+    assert rc == 0, f'{launch} run failed (exit {rc}):\n' + out[-1500:]
+
+
+def test_spawn_and_mpmd_thermo_identical(settled):
+    th_s, th_m = settled[:2]
+    assert len(th_s) == 11 and th_s == th_m, f'{len(th_s)} thermo lines (11 wanted)\nspawn: {th_s[-2:]}\nmpmd:  {th_m[-2:]}'
+
+
+def test_structure_saw_identical_forces(settled):
+    rec_s, rec_m = settled[2:4]
+    assert len(rec_s) == 250 and rec_s == rec_m, f'{len(rec_s)} exchanges (250 wanted): {rec_s[-1:]} vs {rec_m[-1:]}'
+
+
+def test_sent_force_balances_weight(settled):
+    # Resting, the sent force balances the grains' weight; the contacts still ring slightly after each exchange,
+    # so compare the mean over the last 50 exchanges.
+    out_s = settled[4]
+    mean = mean_fz(out_s)
+    assert len(mean) == 1, 'mean force not printed:\n' + out_s[-500:]
+    print(f'mean sent Fz (steps 2010-2500) {mean[0]:.6g} N, weight {WEIGHT:.6g} N')
+    assert abs(mean[0] + WEIGHT) < 0.01 * WEIGHT, f'mean sent Fz {mean[0]} N vs {-WEIGHT} N (the weight, within 1 %)'
+
+
+def test_one_and_two_dem_ranks_agree(settled, mock, work):
     # One DEM rank: the same physics (summation order differs, so not bit-identical): the mean force within 1 %.
-    one = os.path.join(d, 'one_rank')
-    os.makedirs(one)
-    inp_1 = write_input(one, 'in.spawn', spawn_partner(mock_args))
+    mean = mean_fz(settled[4])
+    one = case_dir(work, 'one_rank')
+    inp_1 = write_input(one, 'in.spawn', spawn_partner(mock, MOCK_ARGS))
     rc_1, out_1, t_1 = run(spawn_cmd(one, inp_1, np=1), one)
-    check('one DEM rank run', rc_1 == 0, out_1[-1500:])
-    mean_1 = [float(l.split()[1]) for l in out_1.splitlines() if l.startswith('MEANFZ')]
-    if mean and mean_1:
-        print(f'     mean sent Fz: 1 DEM rank {mean_1[0]:.6g} N, 2 DEM ranks {mean[0]:.6g} N')
-        check('1 and 2 DEM ranks agree', abs(mean_1[0] - mean[0]) < 0.01 * weight, f'{mean_1[0]} vs {mean[0]}')
+    assert rc_1 == 0, f'one DEM rank run failed (exit {rc_1}):\n' + out_1[-1500:]
+    mean_1 = mean_fz(out_1)
+    assert mean and mean_1, f'mean force not printed: {mean} (2 ranks), {mean_1} (1 rank)'
+    print(f'mean sent Fz: 1 DEM rank {mean_1[0]:.6g} N, 2 DEM ranks {mean[0]:.6g} N')
+    assert abs(mean_1[0] - mean[0]) < 0.01 * WEIGHT, f'1 and 2 DEM ranks: {mean_1[0]} vs {mean[0]} N (1 % of the weight)'
+
+
+def test_reaction_reported_back(settled):
     # The reaction the structure reports is minus the force it received (mock equilibrium): column f_cpl[9] = -Fz.
-    check('reaction reported back', float(th_s[-1].split()[-2]) == -fz or abs(float(th_s[-1].split()[-2]) + fz) < 1e-12 * abs(fz),
-          th_s[-1])
+    th_s = settled[0]
+    fz = float(th_s[-1].split()[5])
+    assert float(th_s[-1].split()[-2]) == -fz or abs(float(th_s[-1].split()[-2]) + fz) < 1e-12 * abs(fz), th_s[-1]
 
 
-def case_spawn_fills_the_machine(d):
+def test_spawn_fills_the_machine(mock, work):
     # `mpirun -np <cores> lmp` with a spawned partner and no oversubscription setting in the environment: the fix
     # asks Open MPI to place the spawned rank anyway (otherwise MPI_Comm_spawn waits forever for a free slot).
-    c = os.path.join(d, 'full')
-    os.makedirs(c)
+    c = case_dir(work, 'full')
     env = {k: v for k, v in os.environ.items() if 'oversubscribe' not in k.lower()}
     mpiexec = [a for a in MPIEXEC if a != '--oversubscribe']
     np = max(1, min(2, os.cpu_count() or 1))
-    inp = write_input(c, 'in.spawn', spawn_partner(f'--k 1e4 {PLATE}'), steps=200)
+    inp = write_input(c, 'in.spawn', spawn_partner(mock, f'--k 1e4 {PLATE}'), steps=200)
     rc, out, t = run(mpiexec + ['-np', str(np), LMP, '-in', inp], c, env=env)
-    check(f'spawn with all {np} cores taken by lmp, no oversubscribe setting', rc == 0, f'exit {rc} after {t:.1f} s\n' + out[-800:])
+    assert rc == 0, f'spawn with all {np} cores taken by lmp, no oversubscribe setting: exit {rc} after {t:.1f} s\n' + \
+        out[-800:]
 
 
 def expect_error(name, d, cmd, words, partner_words=()):
+    """runs cmd and asserts that it stops with an ERROR line holding every word of `words` and, on any ERROR line,
+    each of `partner_words`; returns (exit code, output, seconds)"""
     rc, out, t = run(cmd, d)
     errs = [l for l in out.splitlines() if 'ERROR' in l]
     ok = rc not in (0, None) and any(all(w in l for w in words) for l in errs)
     for w in partner_words:
         ok = ok and any(w in l for l in errs)
-    check(name, ok, f'exit {rc} after {t:.1f} s; ERROR lines: {errs}\n' + out[-1200:])
-    if ok:
-        print(f'     ({t:.1f} s) ' + ' || '.join(e.strip() for e in errs[:2]))
+    assert ok, f'{name}: exit {rc} after {t:.1f} s; ERROR lines: {errs}\n' + out[-1200:]
+    print(f'{name} ({t:.1f} s) ' + ' || '.join(e.strip() for e in errs[:2]))
     return rc, out, t
 
 
-def case_errors(d):
-    c = os.path.join(d, 'refused')
-    os.makedirs(c)
-    inp = write_input(c, 'in.case', spawn_partner(PLATE), extra='expect_nodes 26')
-    expect_error('mesh_refused', c, spawn_cmd(c, inp),
-                 ['handshake failed', 'expects 26 FE nodes, the structure has 25'],
+def test_mesh_refused(mock, work):
+    c = case_dir(work, 'refused')
+    inp = write_input(c, 'in.case', spawn_partner(mock, PLATE), extra='expect_nodes 26')
+    expect_error('mesh_refused', c, spawn_cmd(c, inp), ['handshake failed', 'expects 26 FE nodes, the structure has 25'],
                  partner_words=['DEM side refused the mesh'])
 
-    c = os.path.join(d, 'stale')
-    os.makedirs(c)
+
+def test_stale_stl(mock, work):
+    c = case_dir(work, 'stale')
     # A contact-face file written for another mesh (plate shifted by 1 mm in x) is read instead of the generated one.
     other = '--plate base 0.003 0.002 -0.0005 0.016 0 0 0 0.016 0 4 4 0.001 1'
-    first = write_input(c, 'in.first', spawn_partner(other), extra='stl_prefix old_', steps=0, stl='old_base.stl')
+    first = write_input(c, 'in.first', spawn_partner(mock, other), extra='stl_prefix old_', steps=0, stl='old_base.stl')
     rc, out, _ = run(spawn_cmd(c, first, 1), c)
-    check('stale_stl preparation', rc == 0 and os.path.exists(os.path.join(c, 'old_base.stl')), out[-800:])
-    inp = write_input(c, 'in.case', spawn_partner(PLATE), stl='old_base.stl')
+    assert rc == 0 and os.path.exists(os.path.join(c, 'old_base.stl')), 'stale_stl preparation failed:\n' + out[-800:]
+    inp = write_input(c, 'in.case', spawn_partner(mock, PLATE), stl='old_base.stl')
     expect_error('stale_stl', c, spawn_cmd(c, inp), ['not the one generated from this FE mesh'])
 
-    c = os.path.join(d, 'abort')
-    os.makedirs(c)
-    inp = write_input(c, 'in.case', spawn_partner(PLATE + ' --abort-at-step 20'))
+
+def test_partner_abort(mock, work):
+    c = case_dir(work, 'abort')
+    inp = write_input(c, 'in.case', spawn_partner(mock, PLATE + ' --abort-at-step 20'))
     expect_error('partner_abort', c, spawn_cmd(c, inp), ['aborted', 'at step 20', 'failure requested at step 20'])
 
-    c = os.path.join(d, 'hang')
-    os.makedirs(c)
-    inp = write_input(c, 'in.case', spawn_partner(PLATE + ' --hang-at-step 20'), timeout=2)
+
+@pytest.fixture(scope='module')
+def hang(mock, work):
+    """the structure never answers at step 20 (timeout 2 s): folder, seconds"""
+    c = case_dir(work, 'hang')
+    inp = write_input(c, 'in.case', spawn_partner(mock, PLATE + ' --hang-at-step 20'), timeout=2)
     # outputs up to step 10: a timeout ends the run through error->one and MPI_Abort, which does not flush
     # stdio buffers; the fix flushes every stream first, so what was written before the failure is kept
     outputs = ('dump dmp all custom 10 particles.dump id x y z\n'
@@ -211,73 +263,94 @@ def case_errors(d):
     open(inp, 'w').write(text)
     rc, out, t = expect_error('partner_hangs', c, spawn_cmd(c, inp),
                               ['coupling timeout', 'at step 20', 'after 2 s', 'node positions and velocities'])
-    check('partner_hangs waited the timeout', t >= 2.0, f'{t:.2f} s')
+    return c, t
+
+
+def test_partner_hangs_waited_the_timeout(hang):
+    assert hang[1] >= 2.0, f'partner_hangs ended after {hang[1]:.2f} s, before the 2 s timeout'
+
+
+def test_partner_hangs_log_kept(hang):
+    c = hang[0]
     logfile = os.path.join(c, 'log.liggghts')   # LIGGGHTS' default log name
     log = open(logfile, errors='replace').read() if os.path.exists(logfile) else ''
     rows = [l.split()[0] for l in thermo_lines(log)]
-    check('partner_hangs: the log keeps the thermo rows of steps 0 and 10 and the timeout ERROR',
-          rows[:2] == ['0', '10'] and 'coupling timeout' in log, f'rows {rows}; files {sorted(os.listdir(c))}; log ends: {log[-600:]}')
-    dump = open(os.path.join(c, 'particles.dump')).read().splitlines()
-    frames = [int(dump[i + 1]) for i, l in enumerate(dump) if l.startswith('ITEM: TIMESTEP')]
-    check('partner_hangs: dump keeps frames 0 and 10', frames == [0, 10], f'frames {frames}')
-    prt = open(os.path.join(c, 'cpl.txt')).read().splitlines()
-    check('partner_hangs: fix print file keeps step 10', [l for l in prt if l.startswith('STEP')] == ['STEP 10'],
-          str(prt))
+    assert rows[:2] == ['0', '10'] and 'coupling timeout' in log, \
+        'partner_hangs: the log lost the thermo rows of steps 0 and 10 or the timeout ERROR: ' \
+        f'rows {rows}; files {sorted(os.listdir(c))}; log ends: {log[-600:]}'
 
-    c = os.path.join(d, 'dies')
-    os.makedirs(c)
-    inp = write_input(c, 'in.case', spawn_partner(PLATE + ' --die-at-step 20'), timeout=2)
+
+def test_partner_hangs_dump_kept(hang):
+    dump = open(os.path.join(hang[0], 'particles.dump')).read().splitlines()
+    frames = [int(dump[i + 1]) for i, l in enumerate(dump) if l.startswith('ITEM: TIMESTEP')]
+    assert frames == [0, 10], f'partner_hangs: dump frames {frames}, wanted [0, 10]'
+
+
+def test_partner_hangs_print_file_kept(hang):
+    prt = open(os.path.join(hang[0], 'cpl.txt')).read().splitlines()
+    assert [l for l in prt if l.startswith('STEP')] == ['STEP 10'], f'partner_hangs: fix print file {prt}'
+
+
+def test_partner_dies(mock, work):
+    c = case_dir(work, 'dies')
+    inp = write_input(c, 'in.case', spawn_partner(mock, PLATE + ' --die-at-step 20'), timeout=2)
     rc, out, t = run(spawn_cmd(c, inp), c)
     # Open MPI ends the whole job when a spawned process exits without MPI_Finalize; were it not to, the DEM side
     # would stop with its timeout error.
-    ok = rc not in (0, None) and ('exited with non-zero status' in out or 'coupling timeout' in out)
-    check('partner_dies', ok, f'exit {rc} after {t:.1f} s\n' + out[-1200:])
-    if ok:
-        print(f'     ({t:.1f} s) exit status {rc}')
+    assert rc not in (0, None) and ('exited with non-zero status' in out or 'coupling timeout' in out), \
+        f'partner_dies: exit {rc} after {t:.1f} s\n' + out[-1200:]
+    print(f'partner_dies ({t:.1f} s) exit status {rc}')
 
 
-def case_nan(d):
-    c = os.path.join(d, 'nan')
-    os.makedirs(c)
-    outputs = ('dump dmp all custom 10 particles.dump id x y z vx vy vz\n'
+NAN_OUTPUTS = ('dump dmp all custom 10 particles.dump id x y z vx vy vz\n'
                'variable st equal step\nvariable fz equal f_cpl[3]\n'
                'fix prt all print 10 "STEP ${st} FZ ${fz}" file cpl.txt screen no\n'
                'restart 10 r.*.restart\n')
-    inp = write_input(c, 'in.case', spawn_partner(PLATE + ' --nan-at-step 20'), steps=100)
-    text = open(inp).read().replace('{average}', '').replace('thermo 250\n', 'thermo 250\n' + outputs)
+
+
+@pytest.fixture(scope='module')
+def nan(mock, work):
+    """the structure answers a NaN position at step 20: folder, input file"""
+    c = case_dir(work, 'nan')
+    inp = write_input(c, 'in.case', spawn_partner(mock, PLATE + ' --nan-at-step 20'), steps=100)
+    text = open(inp).read().replace('{average}', '').replace('thermo 250\n', 'thermo 250\n' + NAN_OUTPUTS)
     open(inp, 'w').write(text)
     expect_error('partner_nan', c, spawn_cmd(c, inp),
                  ['answered non-finite numbers at step 20', 'position z of FE node 1007 is nan'],
                  partner_words=['DEM side aborted the coupling'])
-    # What the run wrote before the failure is complete: dump frames of steps 0 and 10 (49 atoms each), the print
-    # line of step 10, the restart file of step 10 (and none of step 20: the run stopped in that step).
-    dump = open(os.path.join(c, 'particles.dump')).read().splitlines()
+    return c, inp
+
+
+# What the run wrote before the failure is complete: dump frames of steps 0 and 10 (49 atoms each), the print
+# line of step 10, the restart file of step 10 (and none of step 20: the run stopped in that step).
+def test_partner_nan_dump_intact(nan):
+    dump = open(os.path.join(nan[0], 'particles.dump')).read().splitlines()
     frames = [int(dump[i + 1]) for i, l in enumerate(dump) if l.startswith('ITEM: TIMESTEP')]
-    check('partner_nan: dump intact (frames 0 and 10, complete)', frames == [0, 10] and len(dump) == 2 * (9 + 49),
-          f'frames {frames}, {len(dump)} lines')
-    prt = open(os.path.join(c, 'cpl.txt')).read().splitlines()
-    check('partner_nan: fix print file intact', [l.split()[:2] for l in prt if l.startswith('STEP')] == [['STEP', '10']],
-          str(prt))
-    check('partner_nan: last restart file kept', os.path.exists(os.path.join(c, 'r.10.restart')) and
-          not os.path.exists(os.path.join(c, 'r.20.restart')), str(sorted(os.listdir(c))))
+    assert frames == [0, 10] and len(dump) == 2 * (9 + 49), \
+        f'partner_nan: dump not intact: frames {frames}, {len(dump)} lines (frames 0 and 10, complete, wanted)'
+
+
+def test_partner_nan_print_file_intact(nan):
+    prt = open(os.path.join(nan[0], 'cpl.txt')).read().splitlines()
+    assert [l.split()[:2] for l in prt if l.startswith('STEP')] == [['STEP', '10']], f'partner_nan: fix print file {prt}'
+
+
+def test_partner_nan_last_restart_file_kept(nan):
+    c = nan[0]
+    assert os.path.exists(os.path.join(c, 'r.10.restart')) and not os.path.exists(os.path.join(c, 'r.20.restart')), \
+        f'partner_nan: restart files {sorted(os.listdir(c))} (r.10.restart and no r.20.restart wanted)'
+
+
+def test_partner_nan_restart_file_continues(nan):
     # The kept restart file continues a coupled run (fresh process, the same fixes, a partner without the fault).
+    c, inp = nan
     body = open(inp).read()
     head, tail = body.split('lattice sc')[0], body[body.index('neighbor '):]
     head = head[:head.index('region box')] + 'read_restart r.10.restart\n'
-    tail = tail.replace(' --nan-at-step 20', '').replace(outputs, '').replace('create_atoms 1 region grains\n', '')
+    tail = tail.replace(' --nan-at-step 20', '').replace(NAN_OUTPUTS, '').replace('create_atoms 1 region grains\n', '')
     tail = '\n'.join(l for l in tail.splitlines() if not l.startswith(('lattice', 'region grains', 'set atom'))) + '\n'
     tail = tail.replace('run 100', 'run 20')
     open(os.path.join(c, 'in.continue'), 'w').write(head + tail)
     rc, out, t = run(spawn_cmd(c, 'in.continue'), c)
-    check('partner_nan: the kept restart file continues the coupled run', rc == 0 and
-          'restored the fix and the structure partner (mock 1) at step 10' in out, out[-1500:])
-
-
-with tempfile.TemporaryDirectory(dir=os.getcwd()) as d:
-    case_spawn_vs_mpmd(d)
-    case_spawn_fills_the_machine(d)
-    case_errors(d)
-    case_nan(d)
-
-print(f'{len(failures)} failed' if failures else 'all passed')
-sys.exit(exit_code())
+    assert rc == 0 and 'restored the fix and the structure partner (mock 1) at step 10' in out, \
+        'partner_nan: the kept restart file does not continue the coupled run:\n' + out[-1500:]

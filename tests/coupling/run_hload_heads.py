@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """The paper's head arrangement in the coupled horizontal loading test (inputs/in.hload `-var head particles`,
 include/hload_head_particles_*.in): loading particles push the left plate's head, chains of width-keeping
 particles between the heads carry the push to the right plate, nothing in the FE holds the heads.
@@ -15,39 +14,42 @@ Checked against what the run cannot set for itself:
 Bad input: `head` out of its values, a head effect or `head_z held` with head particles stop before the
 preparation, naming the variable, the value and what is allowed.
 
-usage: run_hload_heads.py [N (800)] [d_end m (0.002)]   (lmp, shellfe, mpiexec, sources from DSPILE_*)
+usage: python3 -m pytest run_hload_heads.py [--particles N (800)] [--d-end m (0.002): travel of the loading
+       particles]   (lmp, shellfe, mpiexec, sources from DSPILE_*)
 """
 import os
 import re
-import sys
-import tempfile
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
-from dspile_checks import run_log, arguments, run_hload, check, read_csv, exit_code, vtk_array  # noqa: E402
+import pytest
 
-ARGS = arguments(__doc__, ('n', {'nargs': '?', 'default': '800', 'help': 'particles'}),
-                 ('d_end', {'nargs': '?', 'default': '0.002', 'help': 'travel of the loading particles [m]'}))
+from dspile_checks import run_log, option, run_hload, read_csv, vtk_array
+
 GUARD = 600.0
 
 
-def hload(tag, top, *extra):
-    return run_hload(tag, top, ARGS.n, ARGS.d_end, *extra, guard=GUARD)
+@pytest.fixture(scope='module')
+def hload(request, tmp_path_factory):
+    """hload(tag, *extra): an in.hload run of this test's size into a folder of its own: (folder, exit code, text)"""
+    n = option(request.config, 'particles') or '800'
+    d_end = option(request.config, 'd_end') or '0.002'
+    top = str(tmp_path_factory.mktemp('hload_heads'))
+    return lambda tag, *extra: run_hload(tag, top, n, d_end, *extra, guard=GUARD)
 
 
-def main():
-    top = tempfile.mkdtemp(prefix='hload_heads_')
-    out, rc, text = hload('particles', top, '-var', 'head', 'particles')
-    check('run with head particles ends cleanly', rc == 0, text[-3000:])
-    if rc != 0:
-        return exit_code()
-    plates_in = open(os.path.join(out, 'plates.in')).read()
-    check('shellfe input: no head prescribed, tied or clamped', not re.search(
-        r'^(partner head|tie |fix plate_\w+\.u1 )', plates_in, flags=re.M), plates_in)
-    gauges = re.findall(r'^spring plate_(?:left|right)\.u1 ux (\S+)$', plates_in, flags=re.M)
-    check('shellfe input: a gauge spring on each head', len(gauges) == 2, str(gauges))
+@pytest.fixture(scope='module')
+def particles(hload):
+    """the run with head particles: folder, its shellfe input"""
+    out, rc, text = hload('particles', '-var', 'head', 'particles')
+    assert rc == 0, f'run with head particles did not end cleanly (exit {rc}):\n' + text[-3000:]
+    return out, open(os.path.join(out, 'plates.in')).read()
 
+
+@pytest.fixture(scope='module')
+def heads(particles):
+    """load rows; from the last plate snapshot the mean X displacement of the left and right head [mm], the left
+    head's rotation about Y, the plate length"""
+    out = particles[0]
     rows = read_csv(os.path.join(out, 'load_displacement.csv'))
-    d, F = rows[-1]['head_disp_mm'], rows[-1]['load_N']
     vtus = sorted(f for f in os.listdir(out) if re.fullmatch(r'plates_\d+\.vtu', f))
     path = os.path.join(out, vtus[-1])
     P, U, R = vtk_array(path, 'Points'), vtk_array(path, 'displacement'), vtk_array(path, 'rotation')
@@ -56,39 +58,87 @@ def main():
     xmid = sum(P[3 * i] for i in range(n)) / n
     left = [i for i in range(n) if abs(P[3 * i + 2] - zmax) <= 1e-6 and P[3 * i] < xmid]
     right = [i for i in range(n) if abs(P[3 * i + 2] - zmax) <= 1e-6 and P[3 * i] > xmid]
-    ux_l = 1e3 * sum(U[3 * i] for i in left) / len(left)
-    ux_r = 1e3 * sum(U[3 * i] for i in right) / len(right)
-    ry_l = sum(R[3 * i + 1] for i in left) / len(left)
-    print(f'     load {F:.3f} N at head {d:.5f} mm; plate snapshot: left head {ux_l:.5f} mm, right head {ux_r:.5f} mm,'
-          f' left head ry {ry_l:.5f} rad')
+    h = dict(rows=rows, d=rows[-1]['head_disp_mm'], F=rows[-1]['load_N'],
+             ux_l=1e3 * sum(U[3 * i] for i in left) / len(left), ux_r=1e3 * sum(U[3 * i] for i in right) / len(right),
+             ry_l=sum(R[3 * i + 1] for i in left) / len(left), length=zmax - min(P[2::3]))
+    print(f"load {h['F']:.3f} N at head {h['d']:.5f} mm; plate snapshot: left head {h['ux_l']:.5f} mm, right head "
+          f"{h['ux_r']:.5f} mm, left head ry {h['ry_l']:.5f} rad")
+    return h
+
+
+def test_no_head_prescribed_tied_or_clamped(particles):
+    plates_in = particles[1]
+    assert not re.search(r'^(partner head|tie |fix plate_\w+\.u1 )', plates_in, flags=re.M), \
+        'shellfe input prescribes, ties or clamps a head:\n' + plates_in
+
+
+def test_gauge_spring_on_each_head(particles):
+    gauges = re.findall(r'^spring plate_(?:left|right)\.u1 ux (\S+)$', particles[1], flags=re.M)
+    assert len(gauges) == 2, f'shellfe input: gauge springs {gauges}, wanted one on each head'
+
+
+def test_head_displacement_is_mean_of_left_head_nodes(heads):
     # the gauge springs (0.1 N/m per node) carry 1e-4 of the load: their reading is the FE state to that order;
     # the CSV's value and the snapshot come from the same exchange
-    check('head displacement = mean X displacement of the left head nodes (VTK)', abs(d - ux_l) <= 1e-4 * abs(ux_l),
-          f'{d} vs {ux_l}')
-    check('the right head follows through the chains (within 10 %)', abs(ux_r - ux_l) <= 0.1 * abs(ux_l),
-          f'{ux_r} vs {ux_l}')
-    check('the left head turns (not clamped in rotation): |ry| > 0.1 d/L', abs(ry_l) > 0.1 * d * 1e-3 / (zmax - min(P[2::3])),
-          f'{ry_l}')
-    loads = [r['load_N'] for r in rows]
-    check('load positive at the end', F > 0, f'{F}')
+    d, ux_l = heads['d'], heads['ux_l']
+    assert abs(d - ux_l) <= 1e-4 * abs(ux_l), f'head displacement {d} mm vs mean X of the left head nodes {ux_l} mm (VTK)'
+
+
+def test_right_head_follows_through_chains(heads):
+    ux_r, ux_l = heads['ux_r'], heads['ux_l']
+    assert abs(ux_r - ux_l) <= 0.1 * abs(ux_l), f'right head {ux_r} mm vs left {ux_l} mm (within 10 %)'
+
+
+def test_left_head_turns(heads):
+    ry_l = heads['ry_l']
+    assert abs(ry_l) > 0.1 * heads['d'] * 1e-3 / heads['length'], \
+        f'the left head turns by {ry_l} rad, not more than 0.1 d/L (clamped in rotation?)'
+
+
+def test_load_positive_at_the_end(heads):
+    assert heads['F'] > 0, f'load {heads["F"]} N at the end'
+
+
+def test_load_rises(heads):
+    loads = [r['load_N'] for r in heads['rows']]
     half = len(loads) // 2
-    check('load rises: mean of the second half above the first', sum(loads[half:]) / (len(loads) - half) >
-          sum(loads[:half]) / half, str(loads))
-
-    for tag, extra, words in [
-            ('head_unknown', ['-var', 'head', 'ideal'], ['ERROR', 'variable head = ideal', 'guided or particles']),
-            ('head_frame', ['-var', 'head', 'particles', '-var', 'eff_frame', '0.01'],
-             ['ERROR', 'eff_frame = 0.01', 'allowed: 0 with head particles']),
-            ('head_z_held', ['-var', 'head', 'particles', '-var', 'head_z', 'held'],
-             ['ERROR', 'variable head_z = held', 'allowed: free with head particles'])]:
-        out, rc, text = hload(tag, top, *extra)
-        log, err = run_log(out, text)
-        check(f'{tag}: stops with an error', rc not in (0, None), f'rc {rc}')
-        check(f'{tag}: the message names the variable and what is allowed', err and all(w in err[0] for w in words),
-              str(err[:1]))
-        check(f'{tag}: stops before the preparation', 'preparation:' not in log, log[-1500:])
-    return exit_code()
+    assert sum(loads[half:]) / (len(loads) - half) > sum(loads[:half]) / half, \
+        f'mean load of the second half not above the first: {loads}'
 
 
-if __name__ == '__main__':
-    sys.exit(main())
+BAD = {'head_unknown': (['-var', 'head', 'ideal'], ['ERROR', 'variable head = ideal', 'guided or particles']),
+       'head_frame': (['-var', 'head', 'particles', '-var', 'eff_frame', '0.01'],
+                      ['ERROR', 'eff_frame = 0.01', 'allowed: 0 with head particles']),
+       'head_z_held': (['-var', 'head', 'particles', '-var', 'head_z', 'held'],
+                       ['ERROR', 'variable head_z = held', 'allowed: free with head particles'])}
+
+
+@pytest.fixture(scope='module')
+def bad_runs(hload):
+    done = {}
+
+    def get(tag):
+        if tag not in done:
+            out, rc, text = hload(tag, *BAD[tag][0])
+            done[tag] = (rc,) + run_log(out, text)
+        return done[tag]
+    return get
+
+
+@pytest.mark.parametrize('tag', list(BAD))
+def test_bad_input_stops_with_an_error(bad_runs, tag):
+    rc, log, err = bad_runs(tag)
+    assert rc not in (0, None), f'{tag}: exit {rc}'
+
+
+@pytest.mark.parametrize('tag', list(BAD))
+def test_bad_input_message_names_variable_and_allowed(bad_runs, tag):
+    rc, log, err = bad_runs(tag)
+    words = BAD[tag][1]
+    assert err and all(w in err[0] for w in words), f'{tag}: first ERROR line {err[:1]}, wanted {words}'
+
+
+@pytest.mark.parametrize('tag', list(BAD))
+def test_bad_input_stops_before_the_preparation(bad_runs, tag):
+    rc, log, err = bad_runs(tag)
+    assert 'preparation:' not in log, f'{tag}: did not stop before the preparation:\n' + log[-1500:]

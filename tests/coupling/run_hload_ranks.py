@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """The coupled horizontal loading test does not depend on the DEM rank count beyond DEM's statistical scatter.
 
 Runs inputs/in.hload with shellfe plates on a small specimen (N particles of the Toyoura PSD scaled 36x, heads
@@ -9,71 +8,70 @@ s = their sample standard deviation; both averaged over the last half of the out
 (The first version compared with 3 s of three seeds: a sample standard deviation of three values is too uncertain
 for a 3-sigma band, and it failed in CI with a 1-rank load inside the seeds' range of the earlier run.)
 
-usage: run_hload_ranks.py [N (800)] [d_end m (0.002)]   (lmp, shellfe, mpiexec, sources from DSPILE_*)
+usage: python3 -m pytest run_hload_ranks.py [--particles N (800)] [--d-end m (0.002)]   (lmp, shellfe, mpiexec,
+       sources from DSPILE_*)
 """
 import math
 import os
-import sys
-import tempfile
 
+import pytest
 from scipy.stats import t as student_t
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
-from dspile_checks import HLOAD_TEST_SETUP, LMP, SHELLFE, SRC, MPIEXEC, arguments, check, read_csv, exit_code, failures, run as run_guarded  # noqa: E402
+from dspile_checks import HLOAD_TEST_SETUP, LMP, SHELLFE, SRC, MPIEXEC, need, option, read_csv, run as run_guarded
 
-
-ARGS = arguments(__doc__, ('n', {'nargs': '?', 'default': '800', 'help': 'particles'}),
-                 ('d_end', {'nargs': '?', 'default': '0.002', 'help': 'head displacement [m]'}))
-N, D_END = ARGS.n, ARGS.d_end
 SEEDS = {'A': 32452843, 'B': 49979687, 'C': 67867967, 'D': 15485863, 'E': 86028121}   # primes > 10000 (LIGGGHTS)
 GUARD = 600.0
 
 
-def run(tag, seed, ranks, top):
+def run(tag, seed, ranks, top, n, d_end):
     out = os.path.join(top, tag)
     os.makedirs(out)
-    cmd = MPIEXEC + ['-np', str(ranks), LMP, '-in', os.path.join(SRC, 'inputs', 'in.hload'), '-log', 'log.lammps',
-                     '-screen', '/dev/null', '-var', 'inputs', os.path.join(SRC, 'inputs'), '-var', 'out', out,
-                     '-var', 'N', N, '-var', 'psd', 'toyoura_psd_x36', '-var', 'seed', str(seed),
-                     '-var', 'd_end', D_END, '-var', 'n_out', '20', '-var', 'n_vtk', '1', '-var', 'shellfe', SHELLFE] + HLOAD_TEST_SETUP
+    cmd = MPIEXEC + ['-np', str(ranks), need(LMP, 'DSPILE_LMP'), '-in', os.path.join(SRC, 'inputs', 'in.hload'),
+                     '-log', 'log.lammps', '-screen', '/dev/null', '-var', 'inputs', os.path.join(SRC, 'inputs'),
+                     '-var', 'out', out, '-var', 'N', n, '-var', 'psd', 'toyoura_psd_x36', '-var', 'seed', str(seed),
+                     '-var', 'd_end', d_end, '-var', 'n_out', '20', '-var', 'n_vtk', '1',
+                     '-var', 'shellfe', need(SHELLFE, 'DSPILE_SHELLFE')] + HLOAD_TEST_SETUP
     rc, text, seconds = run_guarded(cmd, out, GUARD)
-    print(f'     {tag}: seed {seed}, {ranks} rank(s): {seconds:.1f} s')
-    check(f'{tag} ends cleanly', rc == 0, text[-2000:] + open(os.path.join(out, 'log.lammps'), errors='replace').read()[-2000:]
-          if os.path.exists(os.path.join(out, 'log.lammps')) else text[-2000:])
-    if rc != 0:
-        return None
+    print(f'{tag}: seed {seed}, {ranks} rank(s): {seconds:.1f} s')
+    log = os.path.join(out, 'log.lammps')
+    assert rc == 0, f'{tag} did not end cleanly (exit {rc}):\n' + (
+        text[-2000:] + open(log, errors='replace').read()[-2000:] if os.path.exists(log) else text[-2000:])
     return [(r['head_disp_mm'], r['load_N']) for r in read_csv(os.path.join(out, 'load_displacement.csv'))]
 
 
-def main():
-    top = tempfile.mkdtemp(prefix='hload_ranks_')
-    runs = {'A1': run('A1', SEEDS['A'], 1, top)}
+@pytest.fixture(scope='module')
+def scatter(request, tmp_path_factory):
+    """seed A on 1 DEM rank against the seeds A to E on 2: mean over the last half of the output points of the
+    seeds' sample standard deviation s and of |1 rank - mean of the seeds| d"""
+    n_part = option(request.config, 'particles') or '800'
+    d_end = option(request.config, 'd_end') or '0.002'
+    top = str(tmp_path_factory.mktemp('hload_ranks'))
+    runs = {'A1': run('A1', SEEDS['A'], 1, top, n_part, d_end)}
     for k in SEEDS:
-        runs[k + '2'] = run(k + '2', SEEDS[k], 2, top)
-    if any(v is None for v in runs.values()):
-        return 1
+        runs[k + '2'] = run(k + '2', SEEDS[k], 2, top, n_part, d_end)
     seeds = [k + '2' for k in SEEDS]
     n_s = len(seeds)
     n = min(len(v) for v in runs.values())
     idx = range(n // 2, n)
-    scatter, diff = [], []
+    spread, diff = [], []
     for i in idx:
         vals = [runs[k][i][1] for k in seeds]
         m = sum(vals) / n_s
-        scatter.append(math.sqrt(sum((x - m) ** 2 for x in vals) / (n_s - 1)))
+        spread.append(math.sqrt(sum((x - m) ** 2 for x in vals) / (n_s - 1)))
         diff.append(abs(runs['A1'][i][1] - m))
-    s, d = sum(scatter) / len(scatter), sum(diff) / len(diff)
+    s, d = sum(spread) / len(spread), sum(diff) / len(diff)
     limit = student_t.ppf(0.995, n_s - 1) * s * math.sqrt(1 + 1 / n_s)
     end = runs['A2'][n - 1][0]
-    print(f'     load at {end:.2f} mm: ' + ', '.join(f'{k} {v[n - 1][1]:.2f} N' for k, v in runs.items()))
-    print(f'     mean over the last half: seed scatter s = {s:.3f} N, |1 rank - mean of the seeds| = {d:.3f} N, '
+    print(f'load at {end:.2f} mm: ' + ', '.join(f'{k} {v[n - 1][1]:.2f} N' for k, v in runs.items()))
+    print(f'mean over the last half: seed scatter s = {s:.3f} N, |1 rank - mean of the seeds| = {d:.3f} N, '
           f'99 % prediction limit {limit:.3f} N')
-    check('the seeds scatter (s > 0)', s > 0, f'{s}')
-    check('1 DEM rank within the 99 % prediction interval of the 2-rank seeds', d <= limit,
-          f'{d:.3f} N > {limit:.3f} N')
-    print('PASS' if not failures else 'FAILED: ' + '; '.join(failures))
-    return exit_code()
+    return s, d, limit
 
 
-if __name__ == '__main__':
-    sys.exit(main())
+def test_the_seeds_scatter(scatter):
+    assert scatter[0] > 0, f'the seeds do not scatter: s = {scatter[0]}'
+
+
+def test_1_rank_within_prediction_interval_of_2_rank_seeds(scatter):
+    s, d, limit = scatter
+    assert d <= limit, f'1 DEM rank outside the 99 % prediction interval of the 2-rank seeds: {d:.3f} N > {limit:.3f} N'

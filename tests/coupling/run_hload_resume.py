@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """Checkpoints of the main job (doc/checkpoints.md): a coupled in.hload run killed with SIGKILL during the loading
 and resumed from its newest checkpoint (scripts/resume_point.py, in.hload -var resume S) against the same run
 uninterrupted.
@@ -30,7 +29,9 @@ Checks:
   * bad input: a resume with another setting (fric) is refused naming the variable, its value and the
     checkpoint's; resume_point.py on a folder without checkpoints stops with a message; a resume with plates
     rigid is refused (the checkpoint is of plates shell; a run with plates rigid or head particles writes none).
-usage: run_hload_resume.py N D_END CKPT   (lmp, shellfe, mpiexec from DSPILE_LMP / DSPILE_SHELLFE / DSPILE_MPIEXEC)
+usage: python3 -m pytest run_hload_resume.py --particles N --d-end D_END --ckpt-every CKPT   (lmp, shellfe, mpiexec
+       from DSPILE_LMP / DSPILE_SHELLFE / DSPILE_MPIEXEC). The runs are module fixtures, made in the order of the
+       checks that need them.
 """
 import os
 import random
@@ -38,14 +39,12 @@ import shutil
 import signal
 import subprocess
 import sys
-import tempfile
 import time
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
-from dspile_checks import (SRC, arguments, check, exit_code, hload_cmd, read_csv, run, run_hload,  # noqa: E402
-                           run_log)
+import pytest
 
-ARGS = arguments(__doc__, ('n', {'type': int}), ('d_end', {'type': float}), ('ckpt', {'type': int}))
+from dspile_checks import SRC, hload_cmd, option, read_csv, run, run_hload, run_log
+
 GUARD = 600.0
 RESUME_POINT = os.path.join(SRC, 'scripts', 'resume_point.py')
 
@@ -59,27 +58,57 @@ def steps_in_file(out):
         return [int(l.split(',')[0]) for l in f if l[:1].isdigit()]
 
 
-def main():
-    top = tempfile.mkdtemp(prefix='hload_resume_')
-    ck = ['-var', 'ckpt_every', str(ARGS.ckpt)]
-    whole, rc, text = run_hload('whole', top, ARGS.n, ARGS.d_end, *ck, guard=GUARD)
-    if not check('uninterrupted run with checkpoints ends cleanly', rc == 0, text[-2000:]):
-        return exit_code()
-    single, rc, text = run_hload('single', top, ARGS.n, ARGS.d_end, '-var', 'ckpt_every', '0', guard=GUARD)
-    if not check('uninterrupted run without checkpoints ends cleanly', rc == 0, text[-2000:]):
-        return exit_code()
-    lw, ls_ = loads(whole), loads(single)
-    check('checkpoints do not change the run: with and without them the same loads, to all digits', lw == ls_,
-          f'{len(lw)} vs {len(ls_)} rows')
-    n_ck = len([f for f in os.listdir(os.path.join(whole, 'checkpoint')) if f.endswith('.restart')])
-    check('the uninterrupted run keeps its two newest checkpoints', n_ck == 2, os.listdir(os.path.join(whole, 'checkpoint')))
+@pytest.fixture(scope='module')
+def size(request):
+    """N, d_end [m] and the checkpoint options of every run"""
+    n = int(option(request.config, 'particles', 'the particles of the specimen (--particles N)'))
+    d_end = float(option(request.config, 'd_end', 'the head displacement at the end (--d-end m)'))
+    ckpt = int(option(request.config, 'ckpt_every', 'the steps between checkpoints (--ckpt-every S)'))
+    return n, d_end, ['-var', 'ckpt_every', str(ckpt)]
 
-    # the killed run: SIGKILL to the process group at a random moment after the first checkpoint is complete
+
+@pytest.fixture(scope='module')
+def top(tmp_path_factory):
+    return str(tmp_path_factory.mktemp('hload_resume'))
+
+
+@pytest.fixture(scope='module')
+def whole(size, top):
+    n, d_end, ck = size
+    out, rc, text = run_hload('whole', top, n, d_end, *ck, guard=GUARD)
+    assert rc == 0, f'uninterrupted run with checkpoints did not end cleanly (exit {rc}):\n' + text[-2000:]
+    return out, loads(out)
+
+
+@pytest.fixture(scope='module')
+def single(size, top):
+    n, d_end, _ = size
+    out, rc, text = run_hload('single', top, n, d_end, '-var', 'ckpt_every', '0', guard=GUARD)
+    assert rc == 0, f'uninterrupted run without checkpoints did not end cleanly (exit {rc}):\n' + text[-2000:]
+    return out, loads(out)
+
+
+def test_checkpoints_do_not_change_the_run(whole, single):
+    lw, ls_ = whole[1], single[1]
+    assert lw == ls_, f'with and without checkpoints the loads differ ({len(lw)} vs {len(ls_)} rows)'
+
+
+def test_uninterrupted_run_keeps_two_newest_checkpoints(whole):
+    names = os.listdir(os.path.join(whole[0], 'checkpoint'))
+    n_ck = len([f for f in names if f.endswith('.restart')])
+    assert n_ck == 2, f'{n_ck} checkpoints kept, wanted the two newest: {names}'
+
+
+@pytest.fixture(scope='module')
+def killed(size, top, whole):
+    """the killed run: SIGKILL to the process group at a random moment after the first checkpoint inside the
+    loading is complete; its folder, and a copy of it (on2ranks) made before any resume"""
+    n, d_end, ck = size
     killed = os.path.join(top, 'killed')
     os.makedirs(killed)
     rnd = random.Random()
     delay = rnd.uniform(0.0, 1.0)
-    p = subprocess.Popen(hload_cmd(killed, ARGS.n, ARGS.d_end, *ck), cwd=killed, stdout=subprocess.DEVNULL,
+    p = subprocess.Popen(hload_cmd(killed, n, d_end, *ck), cwd=killed, stdout=subprocess.DEVNULL,
                          stderr=subprocess.DEVNULL, start_new_session=True)
     t0, first = time.time(), None
     while p.poll() is None and time.time() - t0 < GUARD:
@@ -94,100 +123,172 @@ def main():
         time.sleep(0.05)
     p.wait()
     done = 'horizontal loading done' in open(os.path.join(killed, 'log.lammps'), errors='replace').read()
-    print(f'     killed {delay:.2f} s after the first checkpoint inside the loading (rc {p.returncode})')
-    if not check('the run was killed during the loading', p.returncode != 0 and not done, f'rc {p.returncode}'):
-        return exit_code()
+    print(f'killed {delay:.2f} s after the first checkpoint inside the loading (rc {p.returncode})')
+    assert p.returncode != 0 and not done, f'the run was not killed during the loading (rc {p.returncode})'
     on2 = os.path.join(top, 'on2ranks')
     shutil.copytree(killed, on2)
-    r = subprocess.run([sys.executable, RESUME_POINT, killed], capture_output=True, text=True)
-    if not check('resume_point.py finds the newest complete checkpoint', r.returncode == 0, r.stderr):
-        return exit_code()
-    step = int(r.stdout.split()[-1])
-    print(f'     resuming from step {step}')
-    rc, text, secs = run(hload_cmd(killed, ARGS.n, ARGS.d_end, *ck, '-var', 'resume', str(step)), killed, GUARD)
-    print(f'     resumed run: {secs:.1f} s')
-    if not check('the resumed run ends cleanly', rc == 0, text[-2500:]):
-        return exit_code()
-    lk = loads(killed)
-    check('no row lost or repeated: the resumed file has the uninterrupted run\'s steps',
-          steps_in_file(killed) == steps_in_file(whole), f'{steps_in_file(killed)} vs {steps_in_file(whole)}')
+    return killed, on2
+
+
+@pytest.fixture(scope='module')
+def step(killed):
+    """the step S of the killed run's newest complete checkpoint (resume_point.py)"""
+    r = subprocess.run([sys.executable, RESUME_POINT, killed[0]], capture_output=True, text=True)
+    assert r.returncode == 0, 'resume_point.py found no complete checkpoint: ' + r.stderr
+    s = int(r.stdout.split()[-1])
+    print(f'resuming from step {s}')
+    return s
+
+
+@pytest.fixture(scope='module')
+def resumed(size, killed, step):
+    """the killed run resumed from step S in its folder: its loads"""
+    n, d_end, ck = size
+    rc, text, secs = run(hload_cmd(killed[0], n, d_end, *ck, '-var', 'resume', str(step)), killed[0], GUARD)
+    print(f'resumed run: {secs:.1f} s')
+    assert rc == 0, f'the resumed run did not end cleanly (exit {rc}):\n' + text[-2500:]
+    return loads(killed[0])
+
+
+def test_no_row_lost_or_repeated(whole, killed, resumed):
+    assert steps_in_file(killed[0]) == steps_in_file(whole[0]), \
+        f"the resumed file's steps are not the uninterrupted run's: {steps_in_file(killed[0])} vs {steps_in_file(whole[0])}"
+
+
+def test_rows_up_to_checkpoint_identical(whole, resumed, step):
+    lw = whole[1]
     before = [s for s in lw if s <= step]
-    check('rows up to the checkpoint are the uninterrupted run\'s, to all digits',
-          all(lk.get(s) == lw[s] for s in before), '')
-    ls0 = int(float(next(l.split()[3] for l in open(os.path.join(killed, 'checkpoint', 'loading.vars'))
+    differ = [s for s in before if resumed.get(s) != lw[s]]
+    assert not differ, f"rows up to the checkpoint differ from the uninterrupted run's at steps {differ}"
+
+
+@pytest.fixture(scope='module')
+def after(whole, step):
+    """the output steps of `whole` after S"""
+    return [s for s in whole[1] if s > step]
+
+
+@pytest.fixture(scope='module')
+def d_boundary(size, top, whole, killed, step, after):
+    """the largest load difference after S of the run split at S (a run boundary) from `whole`"""
+    n, d_end, _ = size
+    ls0 = int(float(next(l.split()[3] for l in open(os.path.join(killed[0], 'checkpoint', 'loading.vars'))
                          if l.startswith('variable ls0 '))))
-    split, rc, text = run_hload('split', top, ARGS.n, ARGS.d_end, '-var', 'ckpt_every', '0', '-var', 'load_split',
+    split, rc, text = run_hload('split', top, n, d_end, '-var', 'ckpt_every', '0', '-var', 'load_split',
                                 str(step - ls0), guard=GUARD)
-    if not check('the run split at the checkpoint step ends cleanly', rc == 0, text[-2000:]):
-        return exit_code()
-    lsp = loads(split)
-    after = [s for s in lw if s > step]
-    d_resume = max(abs(lk.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
-    d_boundary = max(abs(lsp.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
-    print(f'     largest load difference after step {step}: resumed - uninterrupted {d_resume:.4g} N; '
+    assert rc == 0, f'the run split at the checkpoint step did not end cleanly (exit {rc}):\n' + text[-2000:]
+    lsp, lw = loads(split), whole[1]
+    return max(abs(lsp.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
+
+
+def test_resumed_no_farther_than_a_run_boundary(whole, resumed, step, after, d_boundary):
+    lw = whole[1]
+    d_resume = max(abs(resumed.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
+    print(f'largest load difference after step {step}: resumed - uninterrupted {d_resume:.4g} N; '
           f'split at {step} - uninterrupted {d_boundary:.4g} N (load at the end {lw[max(lw)]:.4g} N)')
-    check('after the checkpoint the resumed load is no farther from the uninterrupted one than a run boundary moves it',
-          d_resume <= d_boundary, f'{d_resume} > {d_boundary}')
+    assert d_resume <= d_boundary, \
+        f'after the checkpoint the resumed load is farther from the uninterrupted one than a run boundary moves it: ' \
+        f'{d_resume} > {d_boundary}'
 
-    # a restart on another rank count: the same checkpoint resumed on 2 DEM ranks
-    ranks2, rc, text = run_hload('ranks2', top, ARGS.n, ARGS.d_end, *ck, guard=GUARD, np=2)
-    ok2 = check('the uninterrupted run on 2 ranks ends cleanly', rc == 0, text[-2000:])
-    lr2 = loads(ranks2) if ok2 else {}
-    d_ranks = max(abs(lr2.get(s, float('inf')) - lw[s]) for s in after) if after and ok2 else 0.0
-    subprocess.run([sys.executable, RESUME_POINT, on2], capture_output=True, text=True)
-    rc, text, secs = run(hload_cmd(on2, ARGS.n, ARGS.d_end, *ck, '-var', 'resume', str(step), np=2), on2, GUARD)
-    print(f'     resumed on 2 ranks: {secs:.1f} s')
-    if ok2 and check('the checkpoint of a 1-rank run resumes on 2 ranks', rc == 0, text[-2500:]):
-        l2 = loads(on2)
-        check('resumed on 2 ranks: the uninterrupted run\'s steps, none lost or repeated',
-              steps_in_file(on2) == steps_in_file(whole), f'{steps_in_file(on2)}')
-        d_on2 = max(abs(l2.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
-        print(f'     after step {step}: resumed on 2 ranks - uninterrupted {d_on2:.4g} N; 2 ranks - 1 rank, '
-              f'uninterrupted: {d_ranks:.4g} N; run boundary {d_boundary:.4g} N')
-        check('resumed on 2 ranks: no farther from the uninterrupted run than a run boundary and the rank count',
-              d_on2 <= d_boundary + d_ranks, f'{d_on2} > {d_boundary} + {d_ranks}')
 
+@pytest.fixture(scope='module')
+def ranks2(size, top, whole, after):
+    """`whole` on 2 DEM ranks: folder, loads, largest load difference after S from `whole`"""
+    n, d_end, ck = size
+    out, rc, text = run_hload('ranks2', top, n, d_end, *ck, guard=GUARD, np=2)
+    assert rc == 0, f'the uninterrupted run on 2 ranks did not end cleanly (exit {rc}):\n' + text[-2000:]
+    lr2, lw = loads(out), whole[1]
+    return out, lr2, max(abs(lr2.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
+
+
+@pytest.fixture(scope='module')
+def on2(size, killed, step, ranks2):
+    """a restart on another rank count: the same checkpoint resumed on 2 DEM ranks; its loads"""
+    n, d_end, ck = size
+    subprocess.run([sys.executable, RESUME_POINT, killed[1]], capture_output=True, text=True)
+    rc, text, secs = run(hload_cmd(killed[1], n, d_end, *ck, '-var', 'resume', str(step), np=2), killed[1], GUARD)
+    print(f'resumed on 2 ranks: {secs:.1f} s')
+    assert rc == 0, f'the checkpoint of a 1-rank run does not resume on 2 ranks (exit {rc}):\n' + text[-2500:]
+    return loads(killed[1])
+
+
+def test_resumed_on_2_ranks_same_steps(whole, killed, on2):
+    assert steps_in_file(killed[1]) == steps_in_file(whole[0]), \
+        f"resumed on 2 ranks: not the uninterrupted run's steps: {steps_in_file(killed[1])}"
+
+
+def test_resumed_on_2_ranks_within_boundary_and_rank_count(whole, step, after, d_boundary, ranks2, on2):
+    lw, d_ranks = whole[1], ranks2[2]
+    d_on2 = max(abs(on2.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
+    print(f'after step {step}: resumed on 2 ranks - uninterrupted {d_on2:.4g} N; 2 ranks - 1 rank, '
+          f'uninterrupted: {d_ranks:.4g} N; run boundary {d_boundary:.4g} N')
+    assert d_on2 <= d_boundary + d_ranks, \
+        f'resumed on 2 ranks: farther from the uninterrupted run than a run boundary and the rank count: ' \
+        f'{d_on2} > {d_boundary} + {d_ranks}'
+
+
+def test_resumed_on_1_rank_from_a_2_rank_checkpoint(size, top, ranks2, d_boundary):
     # a restart 2 -> 1 ranks: ranks2's checkpoint before its last one, resumed on 1 rank
-    if ok2:
-        on1 = os.path.join(top, 'on1rank')
-        shutil.copytree(ranks2, on1)
-        cks = sorted(int(f[6:-8]) for f in os.listdir(os.path.join(on1, 'checkpoint')) if f.endswith('.restart'))
-        os.remove(os.path.join(on1, 'checkpoint', f'hload_{cks[-1]}.restart'))
-        r = subprocess.run([sys.executable, RESUME_POINT, on1], capture_output=True, text=True)
-        s1 = int(r.stdout.split()[-1]) if r.returncode == 0 else None
-        rc, text, secs = run(hload_cmd(on1, ARGS.n, ARGS.d_end, *ck, '-var', 'resume', str(s1)), on1, GUARD)
-        print(f'     the 2-rank run resumed on 1 rank from step {s1}: {secs:.1f} s')
-        if check('the checkpoint of a 2-rank run resumes on 1 rank', rc == 0 and s1 is not None, text[-2500:]):
-            l1 = loads(on1)
-            after1 = [s for s in lr2 if s > s1]
-            d_on1 = max(abs(l1.get(s, float('inf')) - lr2[s]) for s in after1) if after1 else 0.0
-            print(f'     after step {s1}: resumed on 1 rank - 2-rank uninterrupted {d_on1:.4g} N')
-            check('resumed on 1 rank: the 2-rank run\'s steps, and no farther from it than a run boundary and the rank '
-                  'count', steps_in_file(on1) == steps_in_file(ranks2) and d_on1 <= d_boundary + d_ranks,
-                  f'{d_on1} > {d_boundary} + {d_ranks}')
-    check('the restored partner writes its own plate series, the first one stays',
-          os.path.exists(os.path.join(killed, f'plates_from_{step}.pvd')) and
-          os.path.exists(os.path.join(killed, 'plates.pvd')), os.listdir(killed))
+    n, d_end, ck = size
+    out2, lr2, d_ranks = ranks2
+    on1 = os.path.join(top, 'on1rank')
+    shutil.copytree(out2, on1)
+    cks = sorted(int(f[6:-8]) for f in os.listdir(os.path.join(on1, 'checkpoint')) if f.endswith('.restart'))
+    os.remove(os.path.join(on1, 'checkpoint', f'hload_{cks[-1]}.restart'))
+    r = subprocess.run([sys.executable, RESUME_POINT, on1], capture_output=True, text=True)
+    s1 = int(r.stdout.split()[-1]) if r.returncode == 0 else None
+    rc, text, secs = run(hload_cmd(on1, n, d_end, *ck, '-var', 'resume', str(s1)), on1, GUARD)
+    print(f'the 2-rank run resumed on 1 rank from step {s1}: {secs:.1f} s')
+    assert rc == 0 and s1 is not None, \
+        f'the checkpoint of a 2-rank run does not resume on 1 rank (exit {rc}, step {s1}):\n' + text[-2500:]
+    l1 = loads(on1)
+    after1 = [s for s in lr2 if s > s1]
+    d_on1 = max(abs(l1.get(s, float('inf')) - lr2[s]) for s in after1) if after1 else 0.0
+    print(f'after step {s1}: resumed on 1 rank - 2-rank uninterrupted {d_on1:.4g} N')
+    assert steps_in_file(on1) == steps_in_file(out2) and d_on1 <= d_boundary + d_ranks, \
+        "resumed on 1 rank: not the 2-rank run's steps, or farther from it than a run boundary and the rank count: " \
+        f'{d_on1} > {d_boundary} + {d_ranks}'
 
-    # bad input
-    rc, text, _ = run(hload_cmd(killed, ARGS.n, ARGS.d_end, *ck, '-var', 'resume', str(step), '-var', 'fric', '0.5'),
-                      killed, GUARD)
-    log, err = run_log(killed, text)
-    check('a resume with another setting stops with an error', rc not in (0, None), f'rc {rc}')
-    check('the error names the variable, its value and the checkpoint\'s',
-          any('variable fric = 0.5' in l and '0.65' in l for l in err), '\n'.join(err[-3:]) or log[-1500:])
+
+def test_restored_partner_writes_its_own_plate_series(killed, step, resumed):
+    assert os.path.exists(os.path.join(killed[0], f'plates_from_{step}.pvd')) and \
+        os.path.exists(os.path.join(killed[0], 'plates.pvd')), \
+        f'plates_from_{step}.pvd or plates.pvd missing: {os.listdir(killed[0])}'
+
+
+# bad input (after the resumed run: they use its folder)
+@pytest.fixture(scope='module')
+def other_setting(size, killed, step, resumed):
+    """a resume with another setting (fric 0.5): exit code, log, ERROR lines"""
+    n, d_end, ck = size
+    rc, text, _ = run(hload_cmd(killed[0], n, d_end, *ck, '-var', 'resume', str(step), '-var', 'fric', '0.5'),
+                      killed[0], GUARD)
+    return (rc,) + run_log(killed[0], text)
+
+
+def test_resume_with_another_setting_stops(other_setting):
+    assert other_setting[0] not in (0, None), f'a resume with fric 0.5 did not stop with an error: exit {other_setting[0]}'
+
+
+def test_resume_error_names_variable_and_values(other_setting):
+    rc, log, err = other_setting
+    assert any('variable fric = 0.5' in l and '0.65' in l for l in err), \
+        "the error does not name the variable, its value and the checkpoint's:\n" + ('\n'.join(err[-3:]) or log[-1500:])
+
+
+def test_resume_point_without_checkpoint(top):
     empty = os.path.join(top, 'empty')
     os.makedirs(empty)
     r = subprocess.run([sys.executable, RESUME_POINT, empty], capture_output=True, text=True)
-    check('resume_point.py without a checkpoint stops with a message', r.returncode == 2 and 'no complete checkpoint'
-          in r.stderr, r.stderr)
-    rc, text, _ = run(hload_cmd(killed, ARGS.n, ARGS.d_end, *ck, '-var', 'resume', str(step), '-var', 'plates',
-                                'rigid'), killed, GUARD)
-    log, err = run_log(killed, text)
-    check('a resume with plates rigid is refused (the checkpoint is of plates shell)', rc not in (0, None) and
-          any('variable plates = rigid' in l and 'allowed: shell' in l for l in err), '\n'.join(err[-3:]) or log[-1500:])
-    return exit_code()
+    assert r.returncode == 2 and 'no complete checkpoint' in r.stderr, \
+        f'resume_point.py without a checkpoint: exit {r.returncode}, {r.stderr}'
 
 
-if __name__ == '__main__':
-    sys.exit(main())
+def test_resume_with_plates_rigid_refused(size, killed, step, resumed):
+    n, d_end, ck = size
+    rc, text, _ = run(hload_cmd(killed[0], n, d_end, *ck, '-var', 'resume', str(step), '-var', 'plates', 'rigid'),
+                      killed[0], GUARD)
+    log, err = run_log(killed[0], text)
+    assert rc not in (0, None) and any('variable plates = rigid' in l and 'allowed: shell' in l for l in err), \
+        'a resume with plates rigid is not refused (the checkpoint is of plates shell):\n' + \
+        ('\n'.join(err[-3:]) or log[-1500:])

@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """Small coupled horizontal loading test: `lmp -in inputs/in.hload -var plates shell` (1000 particles, the
 Toyoura PSD scaled 36x) with shellfe spawned as the plates' solver, loaded to a few mm of head displacement.
 
@@ -19,22 +18,18 @@ particle VTK snapshots):
   * particles next to the two plates move in opposite vertical directions: checked if the mean vertical
     displacements of the two groups are above their scatter, else reported as not yet visible.
 
-usage: run_hload_shell.py [N d_end_m DEM_ranks]   (lmp, shellfe, mpiexec, sources from the DSPILE_* environment)
+usage: python3 -m pytest run_hload_shell.py [--particles N (1000)] [--d-end m (0.003)] [--dem-ranks n (2)]
+       (lmp, shellfe, mpiexec, sources from the DSPILE_* environment)
 """
 import math
 import os
 import re
-import sys
-import tempfile
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
-from dspile_checks import HLOAD_TEST_SETUP, LMP, SHELLFE, SRC, MPIEXEC, arguments, check, csv_columns, exit_code, failures, run as run_guarded, vtk_array  # noqa: E402
+import pytest
 
+from dspile_checks import HLOAD_TEST_SETUP, LMP, SHELLFE, SRC, MPIEXEC, csv_columns, need, option, \
+    run as run_guarded, vtk_array
 
-ARGS = arguments(__doc__, ('n', {'nargs': '?', 'default': '1000', 'help': 'particles'}),
-                 ('d_end', {'nargs': '?', 'type': float, 'default': 0.003, 'help': 'head displacement [m]'}),
-                 ('np', {'nargs': '?', 'default': '2', 'help': 'DEM ranks'}))
-N, D_END, NP = ARGS.n, ARGS.d_end, ARGS.np
 V_HEAD, DT, P_CONF, COUPLE_EVERY = 0.05, 4.0e-6, 50000.0, 50   # in.hload / hload_plates_shell.in defaults
 H_SAND = 0.16                                                 # m, in.hload H: the sand is below
 ROWS = 30                                                     # output rows and plate snapshots
@@ -49,22 +44,31 @@ def vtp_points(path):
     return {i: tuple(xyz[3 * k:3 * k + 3]) for k, i in enumerate(ids)}
 
 
-def main():
-    out = tempfile.mkdtemp(prefix='hload_shell_')
-    cmd = MPIEXEC + ['-np', NP, LMP, '-in', os.path.join(SRC, 'inputs', 'in.hload'), '-log', 'log.lammps',
-                     '-var', 'inputs', os.path.join(SRC, 'inputs'), '-var', 'out', out, '-var', 'plates', 'shell',
-                     '-var', 'N', N, '-var', 'psd', 'toyoura_psd_x36', '-var', 'd_end', repr(D_END),
-                     '-var', 'n_out', str(ROWS), '-var', 'n_vtk', str(ROWS), '-var', 'shellfe', SHELLFE] + HLOAD_TEST_SETUP
+@pytest.fixture(scope='module')
+def run(request, tmp_path_factory):
+    """the coupled run: output folder, screen output, its size (N, d_end [m], DEM ranks)"""
+    n = option(request.config, 'particles') or '1000'
+    d_end = float(option(request.config, 'd_end') or 0.003)
+    np = option(request.config, 'dem_ranks') or '2'
+    out = str(tmp_path_factory.mktemp('hload_shell'))
+    cmd = MPIEXEC + ['-np', np, need(LMP, 'DSPILE_LMP'), '-in', os.path.join(SRC, 'inputs', 'in.hload'),
+                     '-log', 'log.lammps', '-var', 'inputs', os.path.join(SRC, 'inputs'), '-var', 'out', out,
+                     '-var', 'plates', 'shell', '-var', 'N', n, '-var', 'psd', 'toyoura_psd_x36',
+                     '-var', 'd_end', repr(d_end), '-var', 'n_out', str(ROWS), '-var', 'n_vtk', str(ROWS),
+                     '-var', 'shellfe', need(SHELLFE, 'DSPILE_SHELLFE')] + HLOAD_TEST_SETUP
     rc, text, seconds = run_guarded(cmd, out, GUARD)
-    print(f'     run: {seconds:.1f} s, output in {out}')
-    check('coupled run ends cleanly', rc == 0, text[-3000:])
-    if rc != 0:
-        return 1
+    print(f'run: {seconds:.1f} s, output in {out}')
+    assert rc == 0, f'coupled run did not end cleanly (exit {rc}):\n' + text[-3000:]
     m = re.findall(r'horizontal loading done: head displacement (\S+) mm, load (\S+) N', text)
-    print(f'     {m[-1] if m else "no final line"}')
+    print(f'{m[-1] if m else "no final line"}')
+    return out, text, d_end
 
-    # plate geometry from the shellfe input the run wrote: area of each plate
-    plates_in = open(os.path.join(out, 'plates.in')).read()
+
+@pytest.fixture(scope='module')
+def plates(run):
+    """plate geometry from the shellfe input the run wrote: the pressure-loaded area and the x of each plate, the
+    plate thickness"""
+    plates_in = open(os.path.join(run[0], 'plates.in')).read()
     # the air pressure acts on the element sets NAME_sand: the elements whose centroid lies between the box's z
     # limits (hload_plates_shell.in); the structured plate's rows (axis_u = +z) give that area exactly
     sizes = re.findall(r'^plate (\S+) origin (\S+) \S+ (\S+) .* size (\S+) (\S+) divisions (\S+) (\S+)',
@@ -78,47 +82,74 @@ def main():
         rows = sum(1 for i in range(int(nu)) if zlo - 1e-12 <= float(z0) + (i + 0.5) * du <= zhi + 1e-12)
         area[name] = rows * du * float(lv)
         x_mid[name] = float(x)
-    print(f'     pressure-loaded plate area: {area}')
+    print(f'pressure-loaded plate area: {area}')
+    return area, x_mid, float(re.search(r'thickness (\S+)', plates_in).group(1))
 
+
+@pytest.fixture(scope='module')
+def balance(run, plates):
+    """at every common output step of LIGGGHTS and shellfe: (d [mm], load_N, head reactions, residual), and the
+    largest sand force on one plate"""
+    out = run[0]
+    area = plates[0]
     hdr, load = csv_columns(os.path.join(out, 'load_displacement.csv'))
     c = {n: i for i, n in enumerate(hdr)}
     rhdr, reac = csv_columns(os.path.join(out, 'plates_reactions.csv'))
     rc_ = {n: i for i, n in enumerate(rhdr)}
     by_disp = {round(r[c['head_disp_mm']], 6): r for r in load}
-    worst, n_common, sand_scale, first_residual = 0.0, 0, 0.0, None
+    common, sand_scale = [], 0.0
     for q in reac[1:]:
         d_mm = round(1000.0 * V_HEAD * q[rc_['time']], 6)
         if d_mm not in by_disp:
             continue
         r = by_disp[d_mm]
-        n_common += 1
         sand = r[c['sand_on_left_plate_x_N']] + r[c['sand_on_right_plate_x_N']]
         pressure = P_CONF * area['plate_left'] - P_CONF * area['plate_right']
         reactions = (q[rc_['plate_left.u0:Fx']] + q[rc_['plate_right.u0:Fx']] + q[rc_['plate_left.u1:Fx']] +
                      q[rc_['plate_right.u1:Fx']])
         head = q[rc_['plate_left.u1:Fx']] + q[rc_['plate_right.u1:Fx']]
-        check_load = abs(head - r[c['load_N']]) <= 1e-8 * max(1.0, abs(head))
-        if not check_load:
-            failures.append(f'load_N at {d_mm} mm is not the head reactions ({r[c["load_N"]]} vs {head})')
         residual = sand + pressure + reactions
         sand_scale = max(sand_scale, abs(r[c['sand_on_left_plate_x_N']]))
-        if first_residual is None:
-            first_residual = residual  # start-up transient, see below
-        else:
-            worst = max(worst, abs(residual))
-        print(f'     d = {d_mm:.3f} mm: sand {sand:+.3f} N, pressure {pressure:+.3f} N, reactions {reactions:+.3f} N, '
+        common.append((d_mm, r[c['load_N']], head, residual))
+        print(f'd = {d_mm:.3f} mm: sand {sand:+.3f} N, pressure {pressure:+.3f} N, reactions {reactions:+.3f} N, '
               f'residual {residual:+.3f} N')
-    check('common output steps of LIGGGHTS and shellfe', n_common >= 3, f'{n_common}')
+    return common, sand_scale
+
+
+def test_common_output_steps(balance):
+    assert len(balance[0]) >= 3, f'{len(balance[0])} common output steps of LIGGGHTS and shellfe, wanted at least 3'
+
+
+def test_load_is_the_head_reactions(balance):
+    wrong = [f'load_N at {d} mm is not the head reactions ({load} vs {head})' for d, load, head, _ in balance[0]
+             if not abs(head - load) <= 1e-8 * max(1.0, abs(head))]
+    assert not wrong, '; '.join(wrong)
+
+
+def test_start_up_residual_below_a_tenth_of_the_sand_force(balance):
     # The first common output (10 exchanges after the rigid walls were replaced by the pressure-loaded shells)
     # carries the start-up transient (the sand force changes fast while the plates settle: 29 N in a measured
     # 2-rank run); reported, and bounded by the sand force itself, the later ones are checked at TOL_BALANCE.
-    print(f'     first output (start-up): residual {first_residual:+.3f} N')
-    check('start-up residual below a tenth of the sand force', abs(first_residual) < 0.1 * sand_scale,
-          f'{first_residual:.3f} N')
-    check(f'force balance on the plates within {TOL_BALANCE:.0%} of the sand force on one plate',
-          n_common >= 3 and worst < TOL_BALANCE * sand_scale, f'worst {worst:.3f} N, sand {sand_scale:.1f} N')
-    print(f'     worst balance residual {worst:.3f} N = {worst / max(sand_scale, 1e-300):.2%} of {sand_scale:.1f} N')
+    common, sand_scale = balance
+    assert common, 'no common output step'
+    first_residual = common[0][3]
+    print(f'first output (start-up): residual {first_residual:+.3f} N')
+    assert abs(first_residual) < 0.1 * sand_scale, \
+        f'start-up residual {first_residual:.3f} N, a tenth of the sand force {sand_scale:.1f} N allowed'
 
+
+def test_force_balance_on_the_plates(balance):
+    common, sand_scale = balance
+    worst = max((abs(c[3]) for c in common[1:]), default=0.0)
+    print(f'worst balance residual {worst:.3f} N = {worst / max(sand_scale, 1e-300):.2%} of {sand_scale:.1f} N')
+    assert len(common) >= 3 and worst < TOL_BALANCE * sand_scale, \
+        f'force balance on the plates: worst {worst:.3f} N, more than {TOL_BALANCE:.0%} of the sand force ' \
+        f'{sand_scale:.1f} N on one plate'
+
+
+def test_load_rises_with_head_displacement(run):
+    hdr, load = csv_columns(os.path.join(run[0], 'load_displacement.csv'))
+    c = {n: i for i, n in enumerate(hdr)}
     d = [r[c['head_disp_mm']] for r in load]
     f = [r[c['load_N']] for r in load]
     n = len(d)
@@ -126,14 +157,17 @@ def main():
     slope = sum((x - md) * (y - mf) for x, y in zip(d, f)) / sum((x - md) ** 2 for x in d)
     third = max(1, n // 3)
     first, last = sum(f[:third]) / third, sum(f[-third:]) / third
-    print(f'     load: {f[0]:.2f} N at {d[0]:.2f} mm, {f[-1]:.2f} N at {d[-1]:.2f} mm; slope {slope:.2f} N/mm; '
+    print(f'load: {f[0]:.2f} N at {d[0]:.2f} mm, {f[-1]:.2f} N at {d[-1]:.2f} mm; slope {slope:.2f} N/mm; '
           f'first third {first:.2f} N, last third {last:.2f} N')
-    check('load rises with the head displacement', slope > 0 and last > first, f'slope {slope}, {first} -> {last}')
+    assert slope > 0 and last > first, f'load does not rise with the head displacement: slope {slope}, {first} -> {last}'
 
+
+def test_particles_next_to_plates_move_oppositely(run, plates):
+    out, _, d_end = run
+    _, x_mid, t_plate = plates
     snaps = sorted((int(re.findall(r'(\d+)', f)[-1]), f) for f in os.listdir(out)
                    if f.startswith('particles_') and f.endswith('.vtp') and 'boundingBox' not in f)
     p0, p1 = vtp_points(os.path.join(out, snaps[0][1])), vtp_points(os.path.join(out, snaps[-1][1]))
-    t_plate = float(re.search(r'thickness (\S+)', plates_in).group(1))
     x_left, x_right = x_mid['plate_left'] + 0.5 * t_plate, x_mid['plate_right'] - 0.5 * t_plate
     near = 0.004  # m: particles within 4 mm (about two mean diameters at scale 36) of a plate's contact face
     groups = {}
@@ -143,17 +177,9 @@ def main():
         mean = sum(dz) / len(dz)
         sem = math.sqrt(sum((v - mean) ** 2 for v in dz) / max(len(dz) - 1, 1) / len(dz))
         groups[side] = (mean, sem, len(dz))
-        print(f'     particles next to the {side} plate: {len(dz)}, mean vertical displacement {mean * 1e3:+.4f} mm '
+        print(f'particles next to the {side} plate: {len(dz)}, mean vertical displacement {mean * 1e3:+.4f} mm '
               f'(standard error {sem * 1e3:.4f} mm)')
     (ml, sl, _), (mr, sr, _) = groups['left'], groups['right']
-    if abs(ml) > 2 * sl and abs(mr) > 2 * sr:
-        check('particles next to the two plates move in opposite vertical directions', ml * mr < 0,
-              f'left {ml:+.3e} m, right {mr:+.3e} m')
-    else:
-        print(f'     not checked: the vertical motion next to the plates is not above its scatter at {D_END * 1e3:g} mm')
-    print('PASS' if not failures else 'FAILED: ' + ', '.join(failures))
-    return exit_code()
-
-
-if __name__ == '__main__':
-    sys.exit(main())
+    if not (abs(ml) > 2 * sl and abs(mr) > 2 * sr):
+        pytest.skip(f'not checked: the vertical motion next to the plates is not above its scatter at {d_end * 1e3:g} mm')
+    assert ml * mr < 0, f'particles next to the two plates move the same way: left {ml:+.3e} m, right {mr:+.3e} m'

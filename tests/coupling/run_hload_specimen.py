@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """The prepared specimen of the horizontal loading test, checked by force balance (doc/hload_specimen.md).
 
 Runs inputs/in.hload to the end of the preparation (rigid plates, a few steps of loading) with
@@ -19,19 +18,19 @@ specimen_stress.csv and centre_stress.csv). From the contact list alone, indepen
     against the exact one recomputed here (wall branches x_p - x_c from the dumped contact points): to TOL_WHOLE
     (in.hload's wall branch is r_p, the exact one r_p minus the overlap).
 
-usage: run_hload_specimen.py [N (1500) [psd (toyoura_psd_x36)]]      run in.hload and check
-       run_hload_specimen.py --analyse OUT_DIR                        only analyse a run made with dump_contacts 1
+usage: python3 -m pytest run_hload_specimen.py [--particles N (1500)] [--psd NAME (toyoura_psd_x36)]
+                                                                     run in.hload and check
+       python3 -m pytest run_hload_specimen.py --analyse OUT_DIR [--gravity G (9.81)]
+                                                                     only check a run made with dump_contacts 1
 (lmp, mpiexec, sources from the DSPILE_* environment)
 """
 import math
 import os
-import sys
-import tempfile
 
 import numpy as np
+import pytest
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
-from dspile_checks import LMP, SRC, MPIEXEC, arguments, check, read_csv, exit_code, failures, run as run_guarded  # noqa: E402
+from dspile_checks import LMP, SRC, MPIEXEC, need, option, read_csv, run as run_guarded
 
 TOL_SECTION = 0.02   # of the top force: the out-of-balance force left after the hold (measured: 0.1 % at 10000 particles,
                      # up to 1.1 % at 2000 x36; a missing contact or wall would leave far more)
@@ -69,15 +68,18 @@ def lens_volume(R, r, d):
     return v
 
 
-def analyse(out):
+def analyse(out, gravity):
+    """the checks of the run in folder out (made with that gravity [m/s2]): name -> (passed, message)"""
+    results = {}
     step_a, A = last_block(os.path.join(out, 'contacts_atoms.dump'))
     step_p, P = last_block(os.path.join(out, 'contacts_pp.dump'))
     step_w, Wd = last_block(os.path.join(out, 'contacts_pw.dump'))
     row = csv_row_at(os.path.join(out, 'specimen_stress.csv'), step_a)
-    check('the contact dumps are of one step, which has a row in specimen_stress.csv at head displacement 0',
-          step_a == step_p == step_w and row is not None and row['head_disp_mm'] == 0.0, f'{step_a} {step_p} {step_w}')
+    results['dumps'] = (step_a == step_p == step_w and row is not None and row['head_disp_mm'] == 0.0,
+                        'the contact dumps are not of one step with a row in specimen_stress.csv at head displacement '
+                        f'0: steps {step_a} {step_p} {step_w}')
     if row is None:
-        return
+        return results
     sand = A[:, 1] == 1
     A = A[sand]
     ids = A[:, 0].astype(int)
@@ -136,14 +138,15 @@ def analyse(out):
         disc = np.hypot(pxy[:, 0] - cx, pxy[:, 1] - cy) < rs
         above = X[:, 2] > z0
         shear = wF[side & above[wk], 2].sum()
-        weight = -M[above].sum() * GRAVITY
+        weight = -M[above].sum() * gravity
         residual = fz_up.sum() + shear + weight - F_top
         worst = max(worst, abs(residual) / F_top)
         a_disc = math.pi * rs ** 2
         print(f'     {frac:4.2f} H   {fz_up.sum():10.3f}  {shear:12.4f}  {weight:10.4f}  {residual:+8.3f} N '
               f'({residual / F_top:+.2%})  {fz_up.sum() / (Lx * Ly) / 1e3:6.2f}  '
               f'{fz_up[disc].sum() / a_disc / 1e3:6.2f}  {fz_up[~disc].sum() / (Lx * Ly - a_disc) / 1e3:6.2f} kPa')
-    check(f'horizontal sections carry the top force within {TOL_SECTION:.0%}', worst < TOL_SECTION, f'{worst:.3%}')
+    results['sections'] = (worst < TOL_SECTION, f'horizontal sections carry the top force only within {worst:.3%}, '
+                                                f'{TOL_SECTION:.0%} allowed')
 
     # measurement spheres: Love-Weber from the contacts
     Vp = 4.0 / 3.0 * math.pi * R ** 3
@@ -162,8 +165,8 @@ def analyse(out):
         err = max(abs(g_ - s[k, k]) for k, g_ in enumerate(got)) / max(abs(s[k, k]) for k in range(3))
         print(f'     sphere at {frac:.2f} H: measure/sphere {got[0]:.3f} {got[1]:.3f} {got[2]:.3f} kPa, '
               f'from the contacts {s[0, 0]:.3f} {s[1, 1]:.3f} {s[2, 2]:.3f} kPa ({inside.sum()} particles, n {n:.4f})')
-        check(f'sphere at {frac:.2f} H: measure/sphere = Love-Weber of the dumped contacts to {TOL_SPHERE:g}',
-              err < TOL_SPHERE, f'{err:.2e}')
+        results[f'sphere_{tag}'] = (err < TOL_SPHERE, f'sphere at {frac:.2f} H: measure/sphere differs from the '
+                                    f'Love-Weber average of the dumped contacts by {err:.2e}, {TOL_SPHERE:g} allowed')
 
     # whole specimen, exact wall branches
     V = Lx * Ly * Hs
@@ -177,48 +180,45 @@ def analyse(out):
           f'{whole[1]:.3f} {whole[2]:.3f} kPa (particle-particle part only {np.diag(Wpp)[0] / V / 1e3:.3f} '
           f'{np.diag(Wpp)[1] / V / 1e3:.3f} {np.diag(Wpp)[2] / V / 1e3:.3f}); walls {walls_kpa[0]:.3f} '
           f'{walls_kpa[1]:.3f} {walls_kpa[2]:.3f} kPa')
-    check(f'whole-specimen average of in.hload = exact-branch average to {TOL_WHOLE:.0%}', err < TOL_WHOLE, f'{err:.3%}')
+    results['whole'] = (err < TOL_WHOLE, f'whole-specimen average of in.hload differs from the exact-branch average '
+                                         f'by {err:.3%}, {TOL_WHOLE:.0%} allowed')
     # out-of-balance: net contact force per particle against the mean contact force
     net = np.zeros((len(ids), 3))
     np.add.at(net, ia, F)
     np.add.at(net, ib, -F)
     np.add.at(net, wk, wF)
-    net[:, 2] -= M * GRAVITY
+    net[:, 2] -= M * gravity
     mean_contact = np.concatenate([np.linalg.norm(F, axis=1), np.linalg.norm(wF, axis=1)]).mean()
     print(f'     mean out-of-balance force {np.linalg.norm(net, axis=1).mean():.4g} N = '
           f'{np.linalg.norm(net, axis=1).mean() / mean_contact:.3%} of the mean contact force')
+    return results
 
 
 GRAVITY = 9.81   # m/s2: in.hload's default `gravity`, passed to the run explicitly below
 
 
-def main():
-    global GRAVITY
-    a = arguments(__doc__, ('--analyse', {'nargs': '+', 'metavar': ('OUT', 'GRAVITY'),
-                                          'help': 'only check the output folder OUT of an earlier run (made with '
-                                                  'gravity GRAVITY, default %g)' % GRAVITY}),
-                  ('n', {'nargs': '?', 'default': '1500', 'help': 'particles'}),
-                  ('psd', {'nargs': '?', 'default': 'toyoura_psd_x36', 'help': 'size distribution'}))
-    if a.analyse:
-        GRAVITY = float(a.analyse[1]) if len(a.analyse) > 1 else GRAVITY
-        analyse(a.analyse[0])
-        return exit_code()
-    n, psd = a.n, a.psd
-    out = tempfile.mkdtemp(prefix='hload_specimen_')
-    cmd = MPIEXEC + ['-np', '1', LMP, '-in', os.path.join(SRC, 'inputs', 'in.hload'), '-log', 'log.lammps',
-                     '-var', 'inputs', os.path.join(SRC, 'inputs'), '-var', 'out', out, '-var', 'plates', 'rigid',
-                     '-var', 'N', n, '-var', 'psd', psd, '-var', 'd_end', '1e-5', '-var', 'n_out', '1',
-                     '-var', 'n_vtk', '1', '-var', 'dump_contacts', '1', '-var', 'gravity', repr(GRAVITY)]
+@pytest.fixture(scope='module')
+def results(request, tmp_path_factory):
+    """the checks of analyse() on the preparation run (or, with --analyse OUT, on an earlier run's folder)"""
+    earlier = option(request.config, 'analyse')
+    if earlier:
+        return analyse(earlier, float(option(request.config, 'gravity') or GRAVITY))
+    n = option(request.config, 'particles') or '1500'
+    psd = option(request.config, 'psd') or 'toyoura_psd_x36'
+    out = str(tmp_path_factory.mktemp('hload_specimen'))
+    cmd = MPIEXEC + ['-np', '1', need(LMP, 'DSPILE_LMP'), '-in', os.path.join(SRC, 'inputs', 'in.hload'),
+                     '-log', 'log.lammps', '-var', 'inputs', os.path.join(SRC, 'inputs'), '-var', 'out', out,
+                     '-var', 'plates', 'rigid', '-var', 'N', n, '-var', 'psd', psd, '-var', 'd_end', '1e-5',
+                     '-var', 'n_out', '1', '-var', 'n_vtk', '1', '-var', 'dump_contacts', '1',
+                     '-var', 'gravity', repr(GRAVITY)]
     rc, text, seconds = run_guarded(cmd, out, GUARD)
-    print(f'     run: {seconds:.1f} s, output in {out}')
-    check('preparation run ends cleanly', rc == 0, text[-3000:])
-    if rc != 0:
-        return exit_code()
-    analyse(out)
-    if failures:
-        print('FAILED: ' + '; '.join(failures))
-    return exit_code()
+    print(f'run: {seconds:.1f} s, output in {out}')
+    assert rc == 0, f'preparation run did not end cleanly (exit {rc}):\n' + text[-3000:]
+    return analyse(out, GRAVITY)
 
 
-if __name__ == '__main__':
-    sys.exit(main())
+@pytest.mark.parametrize('check', ['dumps', 'sections', 'sphere_q1', 'sphere_mid', 'sphere_q3', 'whole'])
+def test_specimen(results, check):
+    assert check in results, f'{check} not checked: ' + results['dumps'][1]
+    ok, message = results[check]
+    assert ok, message

@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """Restart of a coupled run: write_restart / read_restart with fix shell/couple, checked against the
 same process continuing (bit for bit) and against stock LIGGGHTS' own restart behaviour (the reference).
 
@@ -26,19 +25,16 @@ Checks:
     the grains' weight is measured on `stock` and printed for every partner; a coupled case must stay within
     RATIO times the stock value (the grains are chaotic: the same perturbation grows by orders of magnitude
     within the N/2 steps, so the value measured on stock only sets the scale, see doc/fix_shell_couple.md).
-usage: run_restart_cases.py MOCK_EXECUTABLE   (lmp, shellfe and mpiexec from DSPILE_LMP / DSPILE_SHELLFE /
-DSPILE_MPIEXEC). A run that does not end within 180 s is a failure (a hang).
+usage: python3 -m pytest run_restart_cases.py --mock MOCK_EXECUTABLE   (lmp, shellfe and mpiexec from DSPILE_LMP /
+DSPILE_SHELLFE / DSPILE_MPIEXEC). A run that does not end within 180 s is a failure (a hang).
 """
 import math
 import shlex
 import os
-import sys
-import tempfile
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
-from dspile_checks import LMP, SHELLFE, MPIEXEC, check, exit_code, failures, run as run_guarded  # noqa: E402
+import pytest
 
-MOCK = sys.argv[1]
+from dspile_checks import LMP, SHELLFE, MPIEXEC, need, option, run as run_guarded
 GUARD = 180.0
 N = 3000
 NP = 2
@@ -117,12 +113,12 @@ def write_base_stl(path):
         f.write('endsolid base\n')
 
 
-def couple_line(partner, record):
+def couple_line(partner, record, mock):
     if partner == 'stock':
         return '', 'base.stl', ''
     if partner == 'mock':
         args = MOCK_PLATE + f' --record {record}'
-        return (f'fix cpl all shell/couple partner spawn {MOCK} args "{args}" every 10 timeout 60',
+        return (f'fix cpl all shell/couple partner spawn {mock} args "{args}" every 10 timeout 60',
                 'base.stl', 'f_cpl[1] f_cpl[2] f_cpl[3] f_cpl[4] f_cpl[7] f_cpl[8] f_cpl[9]')
     return (f'fix cpl all shell/couple partner spawn {SHELLFE} args "-in plates.in -partner" every 10 timeout 60 '
             'interface_stiffness secant 1 motion extrapolate meshes 1 base',
@@ -146,17 +142,17 @@ def thermo_rows(text):
     return rows
 
 
-def lmp_run(w, name, partner, body, tag):
-    couple, stl, cols = couple_line(partner, f'forces_{tag}.txt')
+def lmp_run(w, name, partner, body, tag, mock):
+    couple, stl, cols = couple_line(partner, f'forces_{tag}.txt', mock)
     cmd = MPIEXEC + ['-np', str(NP), LMP, '-in', name, '-log', f'log.{tag}']
     if tag == 'restarted_mpmd':   # the same mock, started by mpirun next to lmp (MPMD) instead of spawned
         couple = 'fix cpl all shell/couple partner mpmd every 10 timeout 60'
-        cmd += [':', '-np', '1', MOCK] + shlex.split(MOCK_PLATE) + ['--record', f'forces_{tag}.txt']
+        cmd += [':', '-np', '1', mock] + shlex.split(MOCK_PLATE) + ['--record', f'forces_{tag}.txt']
     text = HEAD + body.replace('{TAIL}', TAIL.format(couple=couple, stl=stl, cpl_columns=cols))
     open(os.path.join(w, name), 'w').write(text)
     rc, out, t = run(cmd, w)
-    check(f'{partner}: {tag} run', rc == 0, out[-2500:])
-    return out if rc == 0 else None, t
+    assert rc == 0, f'{partner}: {tag} run failed (exit {rc}):\n' + out[-2500:]
+    return out, t
 
 
 def load_dump(path):
@@ -170,7 +166,9 @@ def load_diff(rows_a, rows_b, col):
     return max(abs(a[s] - b[s]) for s in a) / WEIGHT
 
 
-def case(d, partner):
+def case(d, partner, mock):
+    """the runs single, split, restarted (and restarted_mpmd for the mock) of one partner: tag -> (folder, thermo
+    rows, output)"""
     results = {}
     # mock: also restarted under an MPMD launch, from the restart file of the spawned split run
     for tag in ('single', 'split', 'restarted') + (('restarted_mpmd',) if partner == 'mock' else ()):
@@ -186,68 +184,119 @@ def case(d, partner):
             body = CREATE + '{TAIL}' + f'run {N // 2}\nwrite_restart half.restart\nrun {N // 2}\n'
         else:
             src = os.path.join(d, partner, 'split', 'half.restart')
-            if not os.path.exists(src):
-                check(f'{partner}: restart file written', False, src)
-                return None
+            assert os.path.exists(src), f'{partner}: restart file not written: {src}'
             os.symlink(src, os.path.join(w, 'half.restart'))
             body = 'read_restart half.restart\n{TAIL}' + f'run {N // 2}\n'
-        out, t = lmp_run(w, 'in.case', partner, body, tag)
-        if out is None:
-            return None
-        print(f'     {partner} {tag}: {t:.1f} s')
+        out, t = lmp_run(w, 'in.case', partner, body, tag, mock)
+        print(f'{partner} {tag}: {t:.1f} s')
         results[tag] = (w, thermo_rows(out), out)
-    if 'restarted_mpmd' in results:
-        th_m = results['restarted_mpmd'][1]
-        rec_m = open(os.path.join(results['restarted_mpmd'][0], 'forces_restarted_mpmd.txt')).read().splitlines()
-        rec_r = open(os.path.join(results['restarted'][0], 'forces_restarted.txt')).read().splitlines()
-        check('mock: restarted under MPMD = restarted spawned, bit for bit (thermo and the forces the structure '
-              'received)', th_m == results['restarted'][1] and rec_m == rec_r and len(rec_m) == N // 20,
-              f'\nmpmd    {th_m[-1:]}\nspawned {results["restarted"][1][-1:]}; {len(rec_m)} vs {len(rec_r)} exchanges')
-    (ws, th_s, _), (wp, th_p, _), (wr, th_r, out_r) = results['single'], results['split'], results['restarted']
+    return results
+
+
+def second_run(results):
+    """the split run's second run: the rows the restarted run prints"""
+    th_p, th_r = results['split'][1], results['restarted'][1]
     second = [r for r in th_p if int(r[0]) >= N // 2]
-    second = second[len(second) - len(th_r):]  # the split run's second run: the rows the restarted run prints
-    # Columns 3-5 (f_base: the stress module's sums over the mesh elements) are summed in LIGGGHTS' local element
-    # order, which read_restart changes; stock LIGGGHTS shows the same round-off there, and prints 0 at the
-    # restarted run's setup (the module's totals are not in the restart file). All other columns: bit for bit.
-    base_cols = (3, 4, 5)
-    exact = len(th_r) >= N // 200 and len(th_r) == len(second) and all(
-        [a[k] for k in range(len(a)) if k not in base_cols] == [b[k] for k in range(len(b)) if k not in base_cols]
-        for a, b in zip(th_r, second))
-    check(f'{partner}: restarted thermo = split thermo, bit for bit ({len(th_r)} rows; all columns but f_base)',
-          exact, f'\nrestarted {th_r[-1:]}\nsplit     {second[-1:]}')
-    base_diff = max(abs(float(a[k]) - float(b[k])) for a, b in zip(th_r[1:], second[1:]) for k in base_cols) / WEIGHT
-    print(f'     {partner}: f_base restarted - split: max {base_diff:.2e} of the weight (round-off of the element order)')
-    check(f'{partner}: f_base restarted = split to round-off (1e-12 of the weight)', base_diff <= 1e-12, f'{base_diff:.3e}')
-    same_dump = open(os.path.join(wr, f'dump.{N}.txt')).read() == open(os.path.join(wp, f'dump.{N}.txt')).read()
-    check(f'{partner}: restarted final particles = split, bit for bit', same_dump, f'dump.{N}.txt')
-    if partner == 'mock':
-        rec_p = [l for l in open(os.path.join(wp, 'forces_split.txt')).read().splitlines() if int(l.split()[0]) > N // 2]
-        rec_r = open(os.path.join(wr, 'forces_restarted.txt')).read().splitlines()
-        check('mock: the structure received the same forces after the restart, bit for bit',
-              len(rec_r) == N // 20 and rec_r == rec_p, f'{len(rec_r)} vs {len(rec_p)} exchanges')
-    if partner != 'stock':
-        check(f'{partner}: restart reported', 'restored the fix and the structure partner' in out_r, out_r[-800:])
+    return second[len(second) - len(th_r):]
+
+
+def restarted_vs_single(results, partner):
+    """the largest difference of the plate load f_base[3] after N/2, restarted against single, relative to the
+    grains' weight"""
+    (ws, th_s, _), (wr, th_r, _) = results['single'], results['restarted']
     a, b = load_dump(os.path.join(ws, f'dump.{N}.txt')), load_dump(os.path.join(wr, f'dump.{N}.txt'))
     dx = max(abs(a[i][c] - b[i][c]) for i in a for c in range(3)) if a.keys() == b.keys() else float('inf')
     dload = load_diff(th_s, th_r, 5)
-    print(f'     {partner}: restarted vs single: plate load f_base[3] max difference {dload:.3e} of the weight '
+    print(f'{partner}: restarted vs single: plate load f_base[3] max difference {dload:.3e} of the weight '
           f'({WEIGHT:.4g} N) after step {N // 2}; particle positions at step {N} max difference {dx:.3e} m')
     return dload
 
 
-def main():
-    d = tempfile.mkdtemp(prefix='coupled_restart_', dir=os.getcwd())
-    ref = case(d, 'stock')
-    if ref is None:
-        return 1
-    for partner in ['mock'] + (['shellfe'] if SHELLFE else []):
-        got = case(d, partner)
-        if got is not None:
-            check(f'{partner}: restarted vs single within {RATIO:g} x stock LIGGGHTS ({ref:.3e} of the weight)',
-                  got <= RATIO * ref, f'{got:.3e}')
-    print('PASS' if not failures else 'FAILED: ' + ', '.join(failures))
-    return exit_code()
+PARTNERS = ['stock', 'mock', 'shellfe']
+# Columns 3-5 (f_base: the stress module's sums over the mesh elements) are summed in LIGGGHTS' local element
+# order, which read_restart changes; stock LIGGGHTS shows the same round-off there, and prints 0 at the
+# restarted run's setup (the module's totals are not in the restart file). All other columns: bit for bit.
+BASE_COLS = (3, 4, 5)
 
 
-if __name__ == '__main__':
-    sys.exit(main())
+@pytest.fixture(scope='module')
+def partner_runs(request, tmp_path_factory):
+    """partner_runs(partner): case() of that partner, run once on first use"""
+    mock = option(request.config, 'mock', 'the mock structure executable')
+    need(LMP, 'DSPILE_LMP')
+    d = str(tmp_path_factory.mktemp('coupled_restart'))
+    done = {}
+
+    def get(partner):
+        if partner == 'shellfe' and not SHELLFE:
+            pytest.skip('DSPILE_SHELLFE is not set (shellfe not built)')
+        if partner not in done:
+            try:
+                done[partner] = case(d, partner, mock)
+            except AssertionError as e:   # a failed run fails every check of that partner, without running again
+                done[partner] = e
+        if isinstance(done[partner], AssertionError):
+            pytest.fail(str(done[partner]), pytrace=False)
+        return done[partner]
+    return get
+
+
+@pytest.mark.parametrize('partner', PARTNERS)
+def test_restarted_thermo_equals_split(partner_runs, partner):
+    results = partner_runs(partner)
+    th_r, second = results['restarted'][1], second_run(results)
+    exact = len(th_r) >= N // 200 and len(th_r) == len(second) and all(
+        [a[k] for k in range(len(a)) if k not in BASE_COLS] == [b[k] for k in range(len(b)) if k not in BASE_COLS]
+        for a, b in zip(th_r, second))
+    assert exact, f'{partner}: restarted thermo != split thermo ({len(th_r)} rows; all columns but f_base)' \
+        f'\nrestarted {th_r[-1:]}\nsplit     {second[-1:]}'
+
+
+@pytest.mark.parametrize('partner', PARTNERS)
+def test_f_base_restarted_equals_split_to_round_off(partner_runs, partner):
+    results = partner_runs(partner)
+    th_r, second = results['restarted'][1], second_run(results)
+    base_diff = max(abs(float(a[k]) - float(b[k])) for a, b in zip(th_r[1:], second[1:]) for k in BASE_COLS) / WEIGHT
+    print(f'{partner}: f_base restarted - split: max {base_diff:.2e} of the weight (round-off of the element order)')
+    assert base_diff <= 1e-12, f'{partner}: f_base restarted - split {base_diff:.3e} of the weight, wanted <= 1e-12'
+
+
+@pytest.mark.parametrize('partner', PARTNERS)
+def test_restarted_final_particles_equal_split(partner_runs, partner):
+    results = partner_runs(partner)
+    wp, wr = results['split'][0], results['restarted'][0]
+    same_dump = open(os.path.join(wr, f'dump.{N}.txt')).read() == open(os.path.join(wp, f'dump.{N}.txt')).read()
+    assert same_dump, f'{partner}: restarted final particles (dump.{N}.txt) differ from split'
+
+
+def test_mock_same_forces_after_restart(partner_runs):
+    results = partner_runs('mock')
+    wp, wr = results['split'][0], results['restarted'][0]
+    rec_p = [l for l in open(os.path.join(wp, 'forces_split.txt')).read().splitlines() if int(l.split()[0]) > N // 2]
+    rec_r = open(os.path.join(wr, 'forces_restarted.txt')).read().splitlines()
+    assert len(rec_r) == N // 20 and rec_r == rec_p, \
+        f'mock: the structure received other forces after the restart: {len(rec_r)} vs {len(rec_p)} exchanges'
+
+
+def test_mock_restarted_mpmd_equals_spawned(partner_runs):
+    results = partner_runs('mock')
+    th_m = results['restarted_mpmd'][1]
+    rec_m = open(os.path.join(results['restarted_mpmd'][0], 'forces_restarted_mpmd.txt')).read().splitlines()
+    rec_r = open(os.path.join(results['restarted'][0], 'forces_restarted.txt')).read().splitlines()
+    assert th_m == results['restarted'][1] and rec_m == rec_r and len(rec_m) == N // 20, \
+        'mock: restarted under MPMD != restarted spawned (thermo and the forces the structure received)' \
+        f'\nmpmd    {th_m[-1:]}\nspawned {results["restarted"][1][-1:]}; {len(rec_m)} vs {len(rec_r)} exchanges'
+
+
+@pytest.mark.parametrize('partner', ['mock', 'shellfe'])
+def test_restart_reported(partner_runs, partner):
+    out_r = partner_runs(partner)['restarted'][2]
+    assert 'restored the fix and the structure partner' in out_r, f'{partner}: restart not reported:\n' + out_r[-800:]
+
+
+@pytest.mark.parametrize('partner', ['mock', 'shellfe'])
+def test_restarted_vs_single_within_ratio_of_stock(partner_runs, partner):
+    ref = restarted_vs_single(partner_runs('stock'), 'stock')
+    got = restarted_vs_single(partner_runs(partner), partner)
+    assert got <= RATIO * ref, \
+        f'{partner}: restarted vs single {got:.3e} of the weight, more than {RATIO:g} x stock LIGGGHTS ({ref:.3e})'

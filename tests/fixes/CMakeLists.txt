@@ -12,8 +12,7 @@ dspile_add_gtest(NAME fixes_servo_periodic SOURCES test_servo_periodic.cpp LIBS 
 
 # Bad input for damping/local, servo/periodic, measure/sphere: each case must stop lmp with an ERROR naming the
 # style and keyword (tests/support/expect_error.py).
-dspile_add_run_test(NAME fixes_bad_input
-  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/support/expect_error.py
-          ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.table -- $<TARGET_FILE:lmp> -in {input}
+dspile_add_bad_input_test(NAME fixes_bad_input TABLE ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.table
+  COMMAND $<TARGET_FILE:lmp> -in {input}
   LABELS fixes)
 dspile_add_mpi_test(NAME fixes_servo_periodic_np2 TARGET fixes_servo_periodic NP 2 LABELS fixes)

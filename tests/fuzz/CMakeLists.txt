@@ -12,13 +12,11 @@ target_compile_definitions(fuzz_readers PRIVATE DSPILE_SOURCE_DIR="${PROJECT_SOU
 # The programs on mutated input files (fuzz_programs.py): shellfe, dspile-closure check-data, lmp with the fixes'
 # and the contact model's lines mutated (about 135 runs, 1 to 2 minutes); lmp with fix shell/couple lines mutated,
 # the mock structure spawned as the partner (20 runs, 2 processes).
-dspile_add_run_test(NAME fuzz_programs
-  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_programs.py
-          --only shellfe,closure_setup,closure_data,lmp_fixes,lmp_contact --closure $<TARGET_FILE:dspile-closure>
+dspile_add_pytest(NAME fuzz_programs FILE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_programs.py
+  OPTIONS --fuzz-only=shellfe,closure_setup,closure_data,lmp_fixes,lmp_contact --closure=$<TARGET_FILE:dspile-closure>
   PROCESSORS 1 LABELS fuzz)
-dspile_add_run_test(NAME fuzz_programs_couple
-  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_programs.py
-          --only lmp_couple --mock $<TARGET_FILE:dspile-mock-structure>
+dspile_add_pytest(NAME fuzz_programs_couple FILE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_programs.py
+  OPTIONS --fuzz-only=lmp_couple --mock=$<TARGET_FILE:dspile-mock-structure>
   PROCESSORS 2 LABELS fuzz coupling)
 
 # The libFuzzer targets (tests/fuzz/libfuzzer/) replayed on their committed corpus and on every crash libFuzzer

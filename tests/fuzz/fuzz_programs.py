@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """Mutation fuzzing of dspile's programs on their input files (process level; the readers in-process: fuzz_readers).
 
 Targets and seeds (valid or near-valid inputs of the repository):
@@ -16,22 +15,25 @@ random bytes. Each case has its own generator (seed, target, case number): a fai
 
 Oracle (independent of the program's own judgement): exit 0, or a non-zero exit with an ERROR line; never a
 signal (segfault, abort), never longer than the guard time (hang). A failing case's input is kept in
-fuzz_failure_<target>_<case>.in in the working folder.
+fuzz_failure_<target>_<case>.in in the working folder. Every case is a pytest case, named TARGET-NUMBER.
 
-usage: fuzz_programs.py [--cases N] [--seed S] [--only TARGET[,TARGET]] [--case K]
-       (defaults: DSPILE_FUZZ_CASES or per target, DSPILE_FUZZ_SEED or 1); the programs come from DSPILE_SHELFE,
+usage: python3 -m pytest fuzz_programs.py [--fuzz-cases N] [--fuzz-seed S] [--fuzz-only TARGET[,TARGET]]
+       [--fuzz-case K] [--fuzz-guard SECONDS]
+       (defaults: DSPILE_FUZZ_CASES or per target, DSPILE_FUZZ_SEED or 1); the programs come from DSPILE_SHELLFE,
        DSPILE_LMP (CTest's environment, tests/support/DspileTesting.cmake) and --closure PATH, --mock PATH.
 """
-import argparse
 import hashlib
 import os
 import random
 import re
 import shlex
 import subprocess
-import sys
 import tempfile
 import time
+
+import pytest
+
+from dspile_checks import option
 
 SRC = os.environ.get('DSPILE_SOURCE_DIR', os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..'))
 SPECIAL = ['nan', 'NaN', '-nan', 'inf', '-inf', '-0', '0', '-1', '1e400', '-1e400', '1e308', '1e-320',
@@ -152,19 +154,15 @@ def safe(text):
     return not re.search(r'^\s*(output|write_\w+|dump|log|restart|shell)\b[^\n]*/', text, re.M)
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument('--cases', type=int, default=int(os.environ.get('DSPILE_FUZZ_CASES', '0')) or None)
-    ap.add_argument('--seed', type=int, default=int(os.environ.get('DSPILE_FUZZ_SEED', '1')))
-    ap.add_argument('--only', default='')
-    ap.add_argument('--case', type=int, default=-1)
-    ap.add_argument('--closure', default='')
-    ap.add_argument('--mock', default='')
-    ap.add_argument('--guard', type=float, default=60.0)
-    ap.add_argument('-v', '--verbose', action='store_true', help='print each case\'s ERROR line')
-    a = ap.parse_args()
+def targets(config):
+    """The targets the environment and the options allow: name -> (default cases, seeds, focus, argv builder,
+    file name). Made once per pytest run."""
+    cached = getattr(config, '_dspile_fuzz_targets', None)
+    if cached is not None:
+        return cached
     shellfe = os.environ.get('DSPILE_SHELLFE')
     lmp = os.environ.get('DSPILE_LMP')
+    closure, mock = option(config, 'closure'), option(config, 'mock')
     mpiexec = shlex.split(os.environ.get('DSPILE_MPIEXEC', 'mpirun --oversubscribe'))
     setup = os.path.join(SRC, 'tests/closure/fake_triaxial.cfg')
     data = os.path.join(SRC, 'data/toyoura_triaxial_49kPa_dense.csv')
@@ -181,70 +179,77 @@ def main():
         t = re.sub(r'time [0-9.e-]+', 'time 2e-4', t)
         examples.append(t)
 
-    targets = []  # (name, default cases, seeds, focus, argv builder, file name)
+    found = {}
     if shellfe:
-        targets.append(('shellfe', 40, [small] + examples, None, lambda f: [shellfe, f], 'case.in'))
-    if a.closure:
-        targets.append(('closure_setup', 30, [open(setup).read()], None,
-                        lambda f: [a.closure, 'check-data', '--setup', f, '--data', data], 'case.cfg'))
-        targets.append(('closure_data', 30, [open(data).read()], None,
-                        lambda f: [a.closure, 'check-data', '--setup', setup, '--data', f], 'case.csv'))
+        found['shellfe'] = (40, [small] + examples, None, lambda f: [shellfe, f], 'case.in')
+    if closure:
+        found['closure_setup'] = (30, [open(setup).read()], None,
+                                  lambda f: [closure, 'check-data', '--setup', f, '--data', data], 'case.cfg')
+        found['closure_data'] = (30, [open(data).read()], None,
+                                 lambda f: [closure, 'check-data', '--setup', setup, '--data', f], 'case.csv')
     if lmp:
-        targets.append(('lmp_fixes', 40, table_bodies(os.path.join(SRC, 'tests/fixes/bad_input.table')),
-                        r'damping/local|servo/periodic|measure/sphere', lambda f: [lmp, '-in', f], 'in.case'))
-        targets.append(('lmp_contact', 25, table_bodies(os.path.join(SRC, 'tests/contact/bad_input.table')),
-                        r'rrlinear|property/global', lambda f: [lmp, '-in', f], 'in.case'))
-        if a.mock:
-            targets.append(('lmp_couple', 20, table_bodies(os.path.join(SRC, 'tests/coupling/bad_input.table')),
-                            r'shell/couple', lambda f: mpiexec + ['-np', '1', lmp, '-in', f, '-var', 'mock', a.mock],
-                            'in.case'))
-    only = set(filter(None, a.only.split(',')))
-    failures = 0
-    cwd0 = os.getcwd()
-    for name, n_default, seeds, focus, argv, fname in targets:
+        found['lmp_fixes'] = (40, table_bodies(os.path.join(SRC, 'tests/fixes/bad_input.table')),
+                              r'damping/local|servo/periodic|measure/sphere', lambda f: [lmp, '-in', f], 'in.case')
+        found['lmp_contact'] = (25, table_bodies(os.path.join(SRC, 'tests/contact/bad_input.table')),
+                                r'rrlinear|property/global', lambda f: [lmp, '-in', f], 'in.case')
+        if mock:
+            found['lmp_couple'] = (20, table_bodies(os.path.join(SRC, 'tests/coupling/bad_input.table')),
+                                   r'shell/couple', lambda f: mpiexec + ['-np', '1', lmp, '-in', f, '-var', 'mock', mock],
+                                   'in.case')
+    if not found:
+        raise pytest.UsageError('no program to fuzz (DSPILE_SHELLFE / DSPILE_LMP unset, no --closure)')
+    config._dspile_fuzz_targets = found
+    return found
+
+
+def seed_of(config):
+    return option(config, 'fuzz_seed') or int(os.environ.get('DSPILE_FUZZ_SEED', '1'))
+
+
+def pytest_generate_tests(metafunc):
+    if 'fuzz_case' not in metafunc.fixturenames:
+        return
+    config = metafunc.config
+    only = set(filter(None, option(config, 'fuzz_only').split(',')))
+    cases = option(config, 'fuzz_cases') or int(os.environ.get('DSPILE_FUZZ_CASES', '0')) or None
+    one = option(config, 'fuzz_case')
+    params = []
+    for name, (n_default, *_) in targets(config).items():
         if only and name not in only:
             continue
-        words = dictionary(seeds)
-        n = a.cases or n_default
-        acc = rej = bad = 0
-        t_start = time.time()
-        for i in range(n):
-            if a.case >= 0 and i != a.case:
-                continue
-            h = hashlib.sha256(f'{a.seed}:{name}:{i}'.encode()).digest()
-            r = random.Random(int.from_bytes(h[:8], 'little'))
-            text = mutate(r.choice(seeds), r, words, focus)
-            while not safe(text):
-                text = mutate(r.choice(seeds), r, words, focus)
-            with tempfile.TemporaryDirectory() as d:
-                path = os.path.join(d, fname)
-                with open(path, 'w', encoding='utf-8', errors='surrogateescape') as f:
-                    f.write(text)
-                rc, out, dt = run_case(argv(path), d, a.guard)
-            why = judge(rc, out, a.guard)
-            if why:
-                bad += 1
-                keep = os.path.join(cwd0, f'fuzz_failure_{name}_{i}.in')
-                with open(keep, 'w', encoding='utf-8', errors='surrogateescape') as f:
-                    f.write(text)
-                tail = '\n      '.join(out.splitlines()[-6:])
-                print(f'  FAIL {name} case {i} (--seed {a.seed} --case {i}): {why}; input in {keep}\n      {tail}')
-            elif rc == 0:
-                acc += 1
-                if a.verbose:
-                    print(f'  ran  {name} case {i}')
-            else:
-                rej += 1
-                if a.verbose:
-                    err = next(l for l in out.splitlines() if 'ERROR' in l)
-                    print(f'  ok   {name} case {i}: {err[:160]}')
-        failures += bad
-        print(f'fuzz {name:14s} seed {a.seed}: {acc + rej + bad} cases, {acc} ran, {rej} stopped with an ERROR line, '
-              f'{bad} failures ({time.time() - t_start:.0f} s)', flush=True)
-    if not targets:
-        sys.exit('no program to fuzz (DSPILE_SHELLFE / DSPILE_LMP unset, no --closure)')
-    return 1 if failures else 0
+        params += [(name, i) for i in range(cases or n_default) if one < 0 or i == one]
+    metafunc.parametrize('fuzz_case', params, ids=[f'{n}-{i}' for n, i in params])
 
 
-if __name__ == '__main__':
-    sys.exit(main())
+WORDS = {}   # target -> the words of its seeds (the mutations' dictionary)
+
+
+def test_program_on_mutated_input(fuzz_case, request):
+    config = request.config
+    name, i = fuzz_case
+    n_default, seeds, focus, argv, fname = targets(config)[name]
+    words = WORDS.setdefault(name, dictionary(seeds))
+    seed, guard = seed_of(config), option(config, 'fuzz_guard')
+    h = hashlib.sha256(f'{seed}:{name}:{i}'.encode()).digest()
+    r = random.Random(int.from_bytes(h[:8], 'little'))
+    text = mutate(r.choice(seeds), r, words, focus)
+    while not safe(text):
+        text = mutate(r.choice(seeds), r, words, focus)
+    with tempfile.TemporaryDirectory() as d:
+        path = os.path.join(d, fname)
+        with open(path, 'w', encoding='utf-8', errors='surrogateescape') as f:
+            f.write(text)
+        rc, out, dt = run_case(argv(path), d, guard)
+    why = judge(rc, out, guard)
+    if why:
+        keep = os.path.join(os.getcwd(), f'fuzz_failure_{name}_{i}.in')
+        with open(keep, 'w', encoding='utf-8', errors='surrogateescape') as f:
+            f.write(text)
+        tail = '\n      '.join(out.splitlines()[-6:])
+        pytest.fail(f'{name} case {i} (--fuzz-seed {seed} --fuzz-case {i}): {why}; input in {keep}\n      {tail}',
+                    pytrace=False)
+    if rc == 0:
+        print(f'ran  {name} case {i}')
+    else:
+        err = next(l for l in out.splitlines() if 'ERROR' in l)
+        print(f'ok   {name} case {i}: {err[:160]}')

@@ -1,7 +1,6 @@
 # Reliability: reproducibility, and lmp against the stock LIGGGHTS binary.
 if(LIGGGHTS_EXECUTABLE)
-  dspile_add_run_test(NAME reliability_identical_runs
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_identical_runs.py ${LIGGGHTS_EXECUTABLE}
-    PROCESSORS 2 LABELS reliability)
+  dspile_add_pytest(NAME reliability_identical_runs FILE ${CMAKE_CURRENT_SOURCE_DIR}/check_identical_runs.py
+    OPTIONS --stock=${LIGGGHTS_EXECUTABLE} PROCESSORS 2 LABELS reliability)
   set_tests_properties(reliability_identical_runs PROPERTIES TIMEOUT 900)
 endif()

@@ -26,15 +26,13 @@ foreach(np 1 2 4)
 endforeach()
 
 # executable runs: input file, pressure load, VTK/PVD/CSV output, 1 vs 2 ranks
-dspile_add_run_test(NAME shellfe_run_checks
-  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_shellfe_checks.py PROCESSORS 2 LABELS shellfe quick)
+dspile_add_pytest(NAME shellfe_run_checks FILE ${CMAKE_CURRENT_SOURCE_DIR}/run_shellfe_checks.py
+  PROCESSORS 2 LABELS shellfe quick)
 # bad input: each case must stop with a clear ERROR and a non-zero exit, never hang
-dspile_add_run_test(NAME shellfe_bad_input
-  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/support/expect_error.py
-          ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.table -- $<TARGET_FILE:shellfe> {input} LABELS shellfe quick)
+dspile_add_bad_input_test(NAME shellfe_bad_input TABLE ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.table
+  COMMAND $<TARGET_FILE:shellfe> {input} LABELS shellfe quick)
 shellfe_add_gtest(NAME shellfe_api SOURCES test_api.cpp LABELS quick)
 shellfe_add_gtest(NAME shellfe_support_springs SOURCES test_support_springs.cpp LABELS quick)
-dspile_add_run_test(NAME shellfe_bad_input_np2
-  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/support/expect_error.py
-          ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_parallel.table -- ${DSPILE_MPIEXEC} -np 2 $<TARGET_FILE:shellfe> {input}
+dspile_add_bad_input_test(NAME shellfe_bad_input_np2 TABLE ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_parallel.table
+  COMMAND ${DSPILE_MPIEXEC} -np 2 $<TARGET_FILE:shellfe> {input}
   PROCESSORS 2 LABELS shellfe quick)

@@ -1,5 +1,4 @@
-#!/usr/bin/env python3
-"""Run tests of the shellfe executable (DSPILE_SHELLFE, DSPILE_MPIEXEC from CTest).
+"""Tests of the shellfe executable (DSPILE_SHELLFE, DSPILE_MPIEXEC from CTest); python3 -m pytest run_shellfe_checks.py.
 
 1. Cantilever plate under uniform pressure p (input file, linear): tip deflection q L^4 / (8 E I), q = p b, within 1 %.
 2. The paper's plate pair (two piles, heads tied in X, fixed-guided, head moved 15 mm) on 1 and 2 ranks: same
@@ -9,50 +8,15 @@
 import os
 import re
 import subprocess
-import sys
-import tempfile
 import xml.etree.ElementTree as ET
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
-from dspile_checks import MPIEXEC, SHELLFE, arguments, check, exit_code, need, read_vtk, vtk_array  # noqa: E402
+import pytest
 
+from dspile_checks import MPIEXEC, SHELLFE, need, read_vtk, vtk_array
 
-def run(inp, np=1, cwd=None):
-    cmd = MPIEXEC + ['-np', str(np), need(SHELLFE, 'DSPILE_SHELLFE'), inp]
-    r = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd, timeout=300)
-    if r.returncode != 0:
-        print(r.stdout, r.stderr)
-        sys.exit(f'shellfe failed on {inp}')
-    return r.stdout
+RANKS = (1, 2)
 
-
-def value(out, pattern):
-    m = re.search(pattern, out)
-    if not m:
-        sys.exit(f'pattern {pattern!r} not in output:\n{out}')
-    return [float(g) for g in m.groups()]
-
-
-arguments(__doc__)
-with tempfile.TemporaryDirectory() as d:
-    # 1. pressure on a cantilever plate (nu = 0: strip = beam)
-    E, t, b, L, p = 7e10, 2e-3, 0.05, 0.4, 1000.0
-    open(os.path.join(d, 'press.in'), 'w').write(f"""
-material E {E} nu 0 thickness {t}
-plate s origin 0 0 0 axis_u 1 0 0 axis_v 0 1 0 size {L} {b} divisions 20 2
-fix s.u0 clamp
-pressure s {p}
-analysis static linear
-""")
-    out = run('press.in', cwd=d)
-    uz = value(out, r'max displacement ux \S+ uy \S+ uz (\S+)')[0]
-    I = b * t**3 / 12
-    ref = -p * b * L**4 / (8 * E * I)  # pressure acts against the normal (+z), so the strip bends to -z
-    check(f'pressure cantilever: tip {uz:.6e} vs q L^4/(8EI) = {ref:.6e} ({100*(uz/ref-1):+.3f} %)',
-          abs(uz / ref - 1) < 0.01)
-
-    # 2. paper plate pair, heads tied in X
-    pair = """
+PAIR = """
 material E 7e10 nu 0.3 thickness 5e-4
 plate A origin 0 0 0 axis_u 0 1 0 axis_v 0 0 1 size 0.06 0.16 divisions 4 10
 plate B origin 0.06 0 0 axis_u 0 1 0 axis_v 0 0 1 size 0.06 0.16 divisions 4 10
@@ -64,40 +28,96 @@ tie A.v1 B.v1 ux
 analysis static linear steps 3
 output {prefix}
 """
-    results = {}
-    for np in (1, 2):
+
+
+def run(inp, np=1, cwd=None):
+    cmd = MPIEXEC + ['-np', str(np), need(SHELLFE, 'DSPILE_SHELLFE'), inp]
+    r = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd, timeout=300)
+    assert r.returncode == 0, f'shellfe failed on {inp}:\n{r.stdout}\n{r.stderr}'
+    return r.stdout
+
+
+def value(out, pattern):
+    m = re.search(pattern, out)
+    assert m, f'pattern {pattern!r} not in output:\n{out}'
+    return [float(g) for g in m.groups()]
+
+
+def test_pressure_cantilever(tmp_path):
+    # nu = 0: strip = beam
+    E, t, b, L, p = 7e10, 2e-3, 0.05, 0.4, 1000.0
+    (tmp_path / 'press.in').write_text(f"""
+material E {E} nu 0 thickness {t}
+plate s origin 0 0 0 axis_u 1 0 0 axis_v 0 1 0 size {L} {b} divisions 20 2
+fix s.u0 clamp
+pressure s {p}
+analysis static linear
+""")
+    out = run('press.in', cwd=tmp_path)
+    uz = value(out, r'max displacement ux \S+ uy \S+ uz (\S+)')[0]
+    I = b * t**3 / 12
+    ref = -p * b * L**4 / (8 * E * I)  # pressure acts against the normal (+z), so the strip bends to -z
+    assert abs(uz / ref - 1) < 0.01, \
+        f'pressure cantilever: tip {uz:.6e} vs q L^4/(8EI) = {ref:.6e} ({100*(uz/ref-1):+.3f} %)'
+
+
+@pytest.fixture(scope='module')
+def pair(tmp_path_factory):
+    """The plate pair run on 1 and 2 ranks: folder, and per rank count the summed head reaction."""
+    d = tmp_path_factory.mktemp('pair')
+    reaction = {}
+    for np in RANKS:
         prefix = f'pair_np{np}'
-        open(os.path.join(d, prefix + '.in'), 'w').write(pair.format(prefix=prefix))
+        (d / (prefix + '.in')).write_text(PAIR.format(prefix=prefix))
         out = run(prefix + '.in', np=np, cwd=d)
         fa = value(out, r'reaction A\.v1: F = \((\S+),')[0]
         fb = value(out, r'reaction B\.v1: F = \((\S+),')[0]
-        results[np] = fa + fb
-        pvd = ET.parse(os.path.join(d, prefix + '.pvd')).getroot()
-        sets = pvd.findall('./Collection/DataSet')
-        check(f'{prefix}: .pvd lists {len(sets)} data sets (initial + 3 steps)', len(sets) == 4)
-        for ds in sets:
-            f = os.path.join(d, ds.get('file'))
-            ok = os.path.exists(f)
-            if ok:
-                head = open(f, 'rb').read().decode('latin-1')
-                ok = ('UnstructuredGrid' in head and 'NumberOfPoints="110"' in head and 'NumberOfCells="80"' in head
-                      and all(n in head for n in ('displacement', 'rotation', 'membrane_force', 'bending_moment')))
-            check(f'{prefix}: {ds.get("file")} is a VTK unstructured grid with 110 points, 80 quads and the fields',
-                  ok)
-        rows = open(os.path.join(d, prefix + '_reactions.csv')).read().strip().splitlines()
-        check(f'{prefix}: reaction CSV has header + 4 rows', len(rows) == 5 and rows[0].startswith('step,time'))
-    # read the last step back with VTK's own reader (python3-vtk9; without it this fails, it is not skipped)
+        reaction[np] = fa + fb
+    return d, reaction
+
+
+@pytest.mark.parametrize('np', RANKS)
+def test_pair_vtk_output(pair, np):
+    d, _ = pair
+    prefix = f'pair_np{np}'
+    sets = ET.parse(os.path.join(d, prefix + '.pvd')).getroot().findall('./Collection/DataSet')
+    assert len(sets) == 4, f'{prefix}: .pvd lists {len(sets)} data sets, wanted 4 (initial + 3 steps)'
+    for ds in sets:
+        f = os.path.join(d, ds.get('file'))
+        assert os.path.exists(f), f'{prefix}: {ds.get("file")} listed in the .pvd does not exist'
+        head = open(f, 'rb').read().decode('latin-1')
+        assert ('UnstructuredGrid' in head and 'NumberOfPoints="110"' in head and 'NumberOfCells="80"' in head
+                and all(n in head for n in ('displacement', 'rotation', 'membrane_force', 'bending_moment'))), \
+            f'{prefix}: {ds.get("file")} is not a VTK unstructured grid with 110 points, 80 quads and the fields'
+
+
+@pytest.mark.parametrize('np', RANKS)
+def test_pair_reaction_csv(pair, np):
+    d, _ = pair
+    rows = open(os.path.join(d, f'pair_np{np}_reactions.csv')).read().strip().splitlines()
+    assert len(rows) == 5 and rows[0].startswith('step,time'), \
+        f'pair_np{np}: reaction CSV has {len(rows)} lines, wanted header + 4 rows; header {rows[:1]}'
+
+
+def test_vtk_reader_reads_last_step(pair):
+    # the last step read back with VTK's own reader (python3-vtk9; without it this fails, it is not skipped)
+    d, _ = pair
     last = os.path.join(d, 'pair_np2_0003.vtu')
     grid = read_vtk(last)
     ux = vtk_array(last, 'displacement')[0::3]
-    check(f'VTK reader reads pair_np2_0003.vtu back: {grid.GetNumberOfPoints()} {grid.GetNumberOfCells()} {max(ux)}'
-          ' (points, cells, max ux = 0.015)',
-          grid.GetNumberOfPoints() == 110 and grid.GetNumberOfCells() == 80 and abs(max(ux) - 0.015) < 1e-12)
+    assert grid.GetNumberOfPoints() == 110 and grid.GetNumberOfCells() == 80 and abs(max(ux) - 0.015) < 1e-12, \
+        f'pair_np2_0003.vtu: {grid.GetNumberOfPoints()} points, {grid.GetNumberOfCells()} cells, max ux {max(ux)}' \
+        ' (wanted 110, 80, 0.015)'
+
+
+def test_pair_reaction_same_on_2_ranks(pair):
+    _, r = pair
+    assert abs(r[1] - r[2]) < 1e-8 * abs(r[1]), f'pair reaction 1 rank {r[1]:.8f} N != 2 ranks {r[2]:.8f} N'
+
+
+def test_pair_reaction_between_beam_and_plate(pair):
+    _, r = pair
     EI = 7e10 * 5e-4**3 * 0.06 / 12
     beam, plate = 2 * 12 * EI * 0.015 / 0.16**3, 2 * 12 * EI / 0.91 * 0.015 / 0.16**3
-    check(f'pair reaction 1 rank {results[1]:.8f} N = 2 ranks {results[2]:.8f} N',
-          abs(results[1] - results[2]) < 1e-8 * abs(results[1]))
-    check(f'pair reaction {results[1]:.4f} N between 2x12EId/L^3 (beam {beam:.4f}, plate {plate:.4f})',
-          beam * 0.99 < results[1] < plate * 1.01)
-
-sys.exit(exit_code())
+    assert beam * 0.99 < r[1] < plate * 1.01, \
+        f'pair reaction {r[1]:.4f} N not between 2x12EId/L^3 (beam {beam:.4f}, plate {plate:.4f})'

@@ -71,3 +71,28 @@ function(dspile_add_run_test)
   set_tests_properties(${T_NAME} PROPERTIES ENVIRONMENT "${env}")
   dspile_test_shape(${T_NAME} PROCESSORS ${T_PROCESSORS} LABELS regression ${T_LABELS})
 endfunction()
+
+# dspile_add_pytest(NAME name FILE module.py [OPTIONS --option=value ...] [PROCESSORS n] [LABELS ...])
+# A regression test written as a pytest module (doc/testing.md): `python3 -m pytest -q` on FILE with the module's
+# options (defined in tests/support/dspile_checks.py), in the environment of dspile_add_run_test. It writes nothing
+# into the source tree: no cache (-p no:cacheprovider) and no byte code (PYTHONDONTWRITEBYTECODE).
+function(dspile_add_pytest)
+  cmake_parse_arguments(T "" "NAME;FILE;PROCESSORS" "OPTIONS;LABELS" ${ARGN})
+  if(NOT T_PROCESSORS)
+    set(T_PROCESSORS 1)
+  endif()
+  dspile_add_run_test(NAME ${T_NAME}
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${T_FILE} ${T_OPTIONS}
+    PROCESSORS ${T_PROCESSORS} LABELS ${T_LABELS})
+  set_property(TEST ${T_NAME} APPEND PROPERTY ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
+endfunction()
+
+# dspile_add_bad_input_test(NAME name TABLE file.table COMMAND cmd ... {input} ... [PROCESSORS n] [LABELS ...])
+# A table of bad-input cases (tests/support/expect_error.py): every case must stop COMMAND, run with {input}
+# replaced by the case's file, with a clear ERROR. The command's words must not contain spaces.
+function(dspile_add_bad_input_test)
+  cmake_parse_arguments(T "" "NAME;TABLE;PROCESSORS" "COMMAND;LABELS" ${ARGN})
+  string(REPLACE ";" " " command "${T_COMMAND}")
+  dspile_add_pytest(NAME ${T_NAME} FILE ${PROJECT_SOURCE_DIR}/tests/support/expect_error.py
+    OPTIONS --table=${T_TABLE} "--command=${command}" PROCESSORS ${T_PROCESSORS} LABELS ${T_LABELS})
+endfunction()

@@ -1,25 +1,25 @@
-"""The one helper module of the Python regression tests (tests/*/*.py, run by CTest).
+"""The one helper module of the Python regression tests (tests/*/*.py, pytest test modules run by CTest).
 
+tests/conftest.py loads it into pytest: its `pytest_addoption` defines the options CTest passes to a test module
+(the programs that are not in the environment, a test's sizes), and `option` reads one of them in a test.
 The programs under test come from the environment CTest gives every test (tests/support/DspileTesting.cmake):
 DSPILE_LMP, DSPILE_SHELLFE, DSPILE_SOURCE_DIR, DSPILE_DATA_DIR, DSPILE_MPIEXEC.
-- `check(name, ok, detail)` prints one ok/FAIL line per assertion and records the failures; `exit_code()` prints
-  the count and is the script's exit status (1 if any check failed). A script's own arguments are read with
-  argparse (`arguments`).
+- A check is a test function with plain `assert`s whose message carries the numbers compared; a table of cases
+  is a parametrized test; runs that several checks read are module-scoped fixtures.
 - `run` runs a command with a guard time, so that a hanging run fails the test instead of stalling CTest;
   `run_lmp` runs an input of inputs/ through lmp.
 - `read_csv` reads a CSV output (csv.DictReader; '#' comment lines skipped) as rows of floats.
 - `vtk_array` / `read_vtk` read .vtu/.vtp outputs with VTK's own reader (python3-vtk9).
 
-    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
-    from dspile_checks import LMP, MPIEXEC, check, exit_code, run
+    from dspile_checks import LMP, MPIEXEC, run      # tests/conftest.py puts tests/support on sys.path
 """
-import argparse
 import csv
 import os
 import shlex
 import subprocess
-import sys
 import time
+
+import pytest
 
 SRC = os.environ.get('DSPILE_SOURCE_DIR', os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)),
                                                                          '..', '..')))
@@ -29,37 +29,60 @@ DATA = os.environ.get('DSPILE_DATA_DIR', os.path.join(SRC, 'data'))
 INPUTS = os.path.join(SRC, 'inputs')
 MPIEXEC = shlex.split(os.environ.get('DSPILE_MPIEXEC', 'mpirun --oversubscribe'))
 
-failures = []   # names of the checks that failed
-passed = []     # names of the checks that passed
+# The test modules' options (python3 -m pytest FILE --NAME VALUE): name -> (add_argument keywords). One table, as
+# pytest reads every option before it knows which module runs.
+OPTIONS = {
+    # programs CTest builds that are not in DSPILE_* (tests/*/CMakeLists.txt passes them)
+    '--closure': dict(default='', help='the dspile-closure executable'),
+    '--mock': dict(default='', help='the mock structure executable (dspile-mock-structure)'),
+    '--stock': dict(default='', help='the stock LIGGGHTS executable (/usr/bin/liggghts)'),
+    # tests/support/expect_error.py: the bad-input table and the command run on each case
+    '--table': dict(default='', help='expect_error.py: the table of bad-input cases'),
+    '--command': dict(default='', help='expect_error.py: the command line run on each case, {input} for its file'),
+    # tests/inputs/check_variable_tables.py
+    '--each': dict(action='store_true', help='check_variable_tables.py: every bad-value case a run of its own'),
+    '--np2': dict(action='store_true', help='check_variable_tables.py: also one run on 2 MPI ranks'),
+    '--script': dict(action='append', default=[], metavar='INPUT=PATH',
+                     help='check_variable_tables.py: run PATH instead of inputs/INPUT'),
+    # the coupled horizontal loading tests (tests/coupling/run_hload_*.py): the size of their runs (each module has
+    # its defaults)
+    '--particles': dict(default=None, help='run_hload_*.py: particles of the specimen'),
+    '--d-end': dict(default=None, help='run_hload_*.py: head displacement at the end [m]'),
+    '--dem-ranks': dict(default=None, help='run_hload_shell.py: DEM ranks'),
+    '--ckpt-every': dict(default=None, help='run_hload_resume.py: steps between checkpoints'),
+    '--psd': dict(default=None, help='run_hload_specimen.py: the size distribution'),
+    '--analyse': dict(default=None, metavar='OUT',
+                      help='run_hload_specimen.py: only check the folder OUT of an earlier run (dump_contacts 1)'),
+    '--gravity': dict(default=None, help='run_hload_specimen.py: the gravity [m/s2] of that run (default 9.81)'),
+    # tests/fuzz/fuzz_programs.py (defaults: DSPILE_FUZZ_CASES or per target, DSPILE_FUZZ_SEED or 1)
+    '--fuzz-only': dict(default='', metavar='TARGET[,TARGET]', help='fuzz_programs.py: only these targets'),
+    '--fuzz-cases': dict(type=int, default=None, help='fuzz_programs.py: cases per target'),
+    '--fuzz-seed': dict(type=int, default=None, help='fuzz_programs.py: the run seed'),
+    '--fuzz-case': dict(type=int, default=-1, help='fuzz_programs.py: only this case number'),
+    '--fuzz-guard': dict(type=float, default=60.0, help='fuzz_programs.py: seconds a case may run'),
+}
 
 
-def check(name, ok, detail='', show=False):
-    """One assertion: prints 'ok   name' or 'FAIL name: detail' (the detail also on success with show=True)."""
-    ok = bool(ok)
-    print(('ok   ' if ok else 'FAIL ') + name + (': ' + str(detail) if detail != '' and (show or not ok) else ''))
-    (passed if ok else failures).append(name)
-    return ok
+def pytest_addoption(parser):
+    group = parser.getgroup('dspile', 'dspile test modules (tests/support/dspile_checks.py)')
+    for name, kw in OPTIONS.items():
+        group.addoption(name, **kw)
 
 
-def exit_code():
-    """Prints 'N passed, M failed'; the script's exit status: 1 if a check failed or none ran, else 0."""
-    print(f'{len(passed)} passed, {len(failures)} failed')
-    return 1 if failures or not passed else 0
-
-
-def arguments(doc, *specs):
-    """The script's command line by argparse: specs are (name, dict of add_argument keywords) pairs; `doc` (the
-    script's docstring) is the help text."""
-    ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
-    for name, kw in specs:
-        ap.add_argument(*([name] if isinstance(name, str) else name), **kw)
-    return ap.parse_args()
+def option(config, name, what=None):
+    """Option `name` of this pytest run (its name without the leading dashes, '-' written '_': 'd_end' for
+    --d-end); with `what`, a missing value fails the test with a message saying which option it needs."""
+    value = config.getoption(name)
+    if what and not value:
+        pytest.fail(f'--{name.replace("_", "-")} is not given: {what} (ctest passes it; tests/*/CMakeLists.txt)',
+                    pytrace=False)
+    return value
 
 
 def need(value, what):
     """Stops with a clear message when a program the test needs is not given (run outside CTest)."""
     if not value:
-        sys.exit(f'{what} is not set (run this test through ctest)')
+        pytest.fail(f'{what} is not set (run this test through ctest, or set it)', pytrace=False)
     return value
 
 

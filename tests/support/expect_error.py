@@ -1,5 +1,4 @@
-#!/usr/bin/env python3
-"""Bad-input test driver: runs a program on each case of a table and checks that it stops with a clear error.
+"""Bad-input tests: runs a program on each case of a table and checks that it stops with a clear error.
 
 A case passes when the program exits non-zero within the time limit, prints a line with "ERROR" that contains
 every expected word (the offending command/keyword and, where given, the allowed range), and leaves files that
@@ -11,19 +10,23 @@ Table format (one case per block, blocks separated by a line '---'):
     # expect: word1 | word2          (words that must appear in the ERROR line, case-insensitive)
     <input lines>
 
-usage: expect_error.py TABLE -- COMMAND ... {input}     ({input} is replaced by the case's input file)
+usage: python3 -m pytest tests/support/expect_error.py --table TABLE --command 'COMMAND ... {input}'
+       ({input} is replaced by the case's input file; one pytest case per table case, named by its "# name:")
 """
-import argparse
 import os
+import shlex
 import subprocess
-import sys
-import tempfile
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from dspile_checks import arguments, check, exit_code  # noqa: E402
+import pytest
+
+from dspile_checks import option
+
+TIMEOUT = float(os.environ.get('DSPILE_ERROR_TIMEOUT', '60'))   # [s] a case running longer hangs
+BEFORE = 'data written before the run\n'
 
 
 def parse_table(path):
+    """The cases of a table: (name, expected words (lower case), input text)."""
     cases, cur = [], []
     for line in open(path):
         if line.strip() == '---':
@@ -44,42 +47,37 @@ def parse_table(path):
             else:
                 body.append(l)
         if name is None or not expect:
-            sys.exit(f'{path}: every case needs "# name:" and "# expect:" lines')
+            raise pytest.UsageError(f'{path}: every case needs "# name:" and "# expect:" lines')
         out.append((name, expect, ''.join(body)))
     return out
 
 
-def main():
-    a = arguments(__doc__, ('table', {'help': 'the table of bad-input cases'}),
-                  ('command', {'nargs': argparse.REMAINDER, 'help': '-- COMMAND ... with {input} for the case file'}))
-    cmd = a.command[1:] if a.command[:1] == ['--'] else a.command
-    if not cmd:
-        sys.exit(__doc__)
-    table = a.table
-    timeout = float(os.environ.get('DSPILE_ERROR_TIMEOUT', '60'))
-    for name, expect, body in parse_table(table):
-        with tempfile.TemporaryDirectory() as d:
-            inp = os.path.join(d, 'in.case')
-            open(inp, 'w').write(body)
-            keep = os.path.join(d, 'written_before.txt')
-            open(keep, 'w').write('data written before the run\n')
-            argv = [a.replace('{input}', inp) for a in cmd]
-            try:
-                # errors='replace': libliggghts sometimes prints a garbled second copy of an ERROR line
-                r = subprocess.run(argv, cwd=d, capture_output=True, text=True, errors='replace',
-                                   timeout=timeout)
-                text = r.stdout + r.stderr
-                rc = r.returncode
-            except subprocess.TimeoutExpired:
-                check(name, False, f'no error within {timeout:.0f} s (hang)')
-                continue
-            err_lines = [l for l in text.splitlines() if 'ERROR' in l]
-            ok = rc != 0 and err_lines and all(any(w in l.lower() for l in err_lines) for w in expect)
-            ok = ok and open(keep).read() == 'data written before the run\n'
-            check(name, ok, err_lines[0].strip() if ok else
-                  f'exit {rc}, wanted ERROR with {expect}; got:\n' + '\n'.join(text.splitlines()[-8:]), show=True)
-    return exit_code()
+def pytest_generate_tests(metafunc):
+    if 'case' in metafunc.fixturenames:
+        table = option(metafunc.config, 'table')
+        if not table:
+            raise pytest.UsageError('expect_error.py needs --table TABLE and --command "COMMAND ... {input}"')
+        cases = parse_table(table)
+        metafunc.parametrize('case', cases, ids=[c[0] for c in cases])
 
 
-if __name__ == '__main__':
-    sys.exit(main())
+def test_stops_with_clear_error(case, request, tmp_path):
+    name, expect, body = case
+    cmd = shlex.split(option(request.config, 'command', 'the command run on each case, with {input}'))
+    inp = tmp_path / 'in.case'
+    inp.write_text(body)
+    keep = tmp_path / 'written_before.txt'
+    keep.write_text(BEFORE)
+    argv = [a.replace('{input}', str(inp)) for a in cmd]
+    try:
+        # errors='replace': libliggghts sometimes prints a garbled second copy of an ERROR line
+        r = subprocess.run(argv, cwd=tmp_path, capture_output=True, text=True, errors='replace', timeout=TIMEOUT)
+    except subprocess.TimeoutExpired:
+        pytest.fail(f'{name}: no error within {TIMEOUT:.0f} s (hang)', pytrace=False)
+    text = r.stdout + r.stderr
+    err_lines = [l for l in text.splitlines() if 'ERROR' in l]
+    got = f'exit {r.returncode}, wanted ERROR with {expect}; got:\n' + '\n'.join(text.splitlines()[-8:])
+    assert r.returncode != 0 and err_lines, got
+    assert all(any(w in l.lower() for l in err_lines) for w in expect), got
+    assert keep.read_text() == BEFORE, f'{name}: the run changed a file written before it'
+    print(err_lines[0].strip())

@@ -1,7 +1,5 @@
 # Regression tests of the calibration inputs (inputs/in.density, inputs/in.triaxial) on small particle counts.
-dspile_add_run_test(NAME triaxial_small_physics
-  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_triaxial.py PROCESSORS 2 LABELS triaxial)
+dspile_add_pytest(NAME triaxial_small_physics FILE ${CMAKE_CURRENT_SOURCE_DIR}/check_triaxial.py PROCESSORS 2 LABELS triaxial)
 set_tests_properties(triaxial_small_physics PROPERTIES TIMEOUT 1200)
-dspile_add_run_test(NAME density_friction_trend
-  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_density.py PROCESSORS 2 LABELS triaxial)
+dspile_add_pytest(NAME density_friction_trend FILE ${CMAKE_CURRENT_SOURCE_DIR}/check_density.py PROCESSORS 2 LABELS triaxial)
 set_tests_properties(density_friction_trend PROPERTIES TIMEOUT 1200)
