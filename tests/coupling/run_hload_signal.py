@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """A coupled in.hload run stopped by a batch system's signal during the loading (fix checkpoint `signals yes`,
 doc/fix_checkpoint.md): it writes a checkpoint of the step it stops at, closes its files, shuts the shellfe partner
 down and ends; resumed from that checkpoint it goes on like the same run uninterrupted.
@@ -21,7 +20,8 @@ Checks, for `term` and `usr1`:
   * term: its rows are `whole`'s to all digits (the signal handling does not touch the run);
   * the resumed run ends cleanly with exactly the uninterrupted run's steps, none lost or repeated;
   * term, resumed: rows up to S are `whole`'s; after S the load is no farther from `whole` than `split`'s is.
-usage: run_hload_signal.py N D_END CKPT   (lmp, shellfe, mpiexec from DSPILE_LMP / DSPILE_SHELLFE / DSPILE_MPIEXEC)
+usage: python3 -m pytest run_hload_signal.py --particles N --d-end D_END --ckpt-every CKPT   (lmp, shellfe, mpiexec
+       from DSPILE_LMP / DSPILE_SHELLFE / DSPILE_MPIEXEC). The runs are module fixtures.
 """
 import os
 import random
@@ -29,13 +29,12 @@ import re
 import signal
 import subprocess
 import sys
-import tempfile
 import time
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'support'))
-from dspile_checks import SRC, arguments, check, exit_code, hload_cmd, read_csv, run, run_hload  # noqa: E402
+import pytest
 
-ARGS = arguments(__doc__, ('n', {'type': int}), ('d_end', {'type': float}), ('ckpt', {'type': int}))
+from dspile_checks import SRC, hload_cmd, option, read_csv, run, run_hload
+
 GUARD = 600.0
 RESUME_POINT = os.path.join(SRC, 'scripts', 'resume_point.py')
 STOP_LINE = re.compile(r'fix checkpoint: run stopped by (SIG\w+) at step (\d+), after its checkpoint (\S+);')
@@ -50,113 +49,175 @@ def steps_in_file(out):
         return [int(l.split(',')[0]) for l in f if l[:1].isdigit()]
 
 
-def stop_by_signal(out, np, signo, rnd):
-    """Starts the run in out on np ranks, sends signo to mpirun (only) a random 0-1 s after the first checkpoint
-    inside the loading; returns (mpirun's exit status, screen text, seconds from the signal to the end)."""
-    os.makedirs(out)
-    cmd = hload_cmd(out, ARGS.n, ARGS.d_end, '-var', 'ckpt_every', str(ARGS.ckpt), np=np)
-    p = subprocess.Popen(cmd, cwd=out, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True)
-    delay, t0, first, sent = rnd.uniform(0.0, 1.0), time.time(), None, None
-    ck = os.path.join(out, 'checkpoint')
-    while p.poll() is None and time.time() - t0 < GUARD:
-        n_ck = len([f for f in os.listdir(ck) if f.endswith('.restart')]) if os.path.isdir(ck) else 0
-        # the first checkpoint is the loading's first step: wait for the next one, so that S is inside the loading
-        if first is None and n_ck >= 2:
-            first = time.time()
-        if first is not None and time.time() - first >= delay:
-            sent = time.time()
-            p.send_signal(signo)  # p is mpirun
-            break
-        time.sleep(0.05)
-    text = p.communicate(timeout=GUARD)[0].decode(errors='replace')
-    print(f'     {os.path.basename(out)}: {signal.Signals(signo).name} to mpirun {delay:.2f} s after the first '
-          f'checkpoint inside the loading; mpirun ended {time.time() - (sent or t0):.1f} s later (rc {p.returncode})')
-    return p.returncode, text, sent is not None
+@pytest.fixture(scope='module')
+def size(request):
+    """N, d_end [m] and the checkpoint options of every run"""
+    n = int(option(request.config, 'particles', 'the particles of the specimen (--particles N)'))
+    d_end = float(option(request.config, 'd_end', 'the head displacement at the end (--d-end m)'))
+    ckpt = int(option(request.config, 'ckpt_every', 'the steps between checkpoints (--ckpt-every S)'))
+    return n, d_end, ['-var', 'ckpt_every', str(ckpt)]
 
 
-def check_stopped(tag, out, rc, text, sent, signame, reference=None):
-    """The checks of a stopped run; returns the stop step S or None."""
-    log = open(os.path.join(out, 'log.lammps'), errors='replace').read()
-    m = STOP_LINE.search(log)
-    if not check(f'{tag}: the signal reached the run during the loading, and the run stopped by itself',
-                 sent and rc not in (0, None) and m is not None and m.group(1) == signame,
-                 ('' if sent else f'no signal sent: the run ended or took {GUARD:.0f} s before its second checkpoint; ')
-                 + f'rc {rc}; log ends: {log[-800:]}'):
-        return None
-    step = int(m.group(2))
-    ck = os.path.join(out, 'checkpoint')
-    check(f'{tag}: the log ends with the stop line (everything before it flushed)',
-          log.rstrip().splitlines()[-1].startswith('fix checkpoint: run stopped by'), log[-400:])
-    check(f'{tag}: the checkpoint of the stop step is complete, no .tmp left',
-          os.path.exists(os.path.join(ck, f'hload_{step}.restart')) and m.group(3).endswith(f'hload_{step}.restart')
-          and not any(f.endswith('.tmp') for f in os.listdir(ck)), os.listdir(ck))
-    check(f'{tag}: the shellfe partner was shut down by the DEM side (its summary line)',
-          re.search(r'shellfe partner: \d+ exchanges', text) is not None, text[-1500:])
-    raw = open(os.path.join(out, 'load_displacement.csv')).read()
-    got = steps_in_file(out)
-    check(f'{tag}: load_displacement.csv ends with a whole row and holds every output row up to the stop step',
-          raw.endswith('\n') and got == [s for s in steps_in_file(reference or out) if s <= step] and got[-1] <= step,
-          f'last rows {got[-3:]} (stop at {step})')
+@pytest.fixture(scope='module')
+def top(tmp_path_factory):
+    return str(tmp_path_factory.mktemp('hload_signal'))
+
+
+@pytest.fixture(scope='module')
+def whole(size, top):
+    n, d_end, ck = size
+    out, rc, text = run_hload('whole', top, n, d_end, *ck, guard=GUARD)
+    assert rc == 0, f'uninterrupted run did not end cleanly (exit {rc}):\n' + text[-2000:]
+    return out, loads(out)
+
+
+class Stopped:
+    """A run in `out` on `np` ranks to which `signo` was sent (mpirun only), a random 0-1 s after the first
+    checkpoint inside the loading: mpirun's exit status, its screen text, whether the signal was sent, the log,
+    and the stop line's match."""
+
+    def __init__(self, size, out, np, signo):
+        n, d_end, ck = size
+        self.out, self.np, self.signame = out, np, signal.Signals(signo).name
+        os.makedirs(out)
+        p = subprocess.Popen(hload_cmd(out, n, d_end, *ck, np=np), cwd=out, stdout=subprocess.PIPE,
+                             stderr=subprocess.STDOUT, start_new_session=True)
+        delay, t0, first, sent = random.Random().uniform(0.0, 1.0), time.time(), None, None
+        ck_dir = os.path.join(out, 'checkpoint')
+        while p.poll() is None and time.time() - t0 < GUARD:
+            n_ck = len([f for f in os.listdir(ck_dir) if f.endswith('.restart')]) if os.path.isdir(ck_dir) else 0
+            # the first checkpoint is the loading's first step: wait for the next one, so S is inside the loading
+            if first is None and n_ck >= 2:
+                first = time.time()
+            if first is not None and time.time() - first >= delay:
+                sent = time.time()
+                p.send_signal(signo)  # p is mpirun
+                break
+            time.sleep(0.05)
+        self.text = p.communicate(timeout=GUARD)[0].decode(errors='replace')
+        self.rc, self.sent = p.returncode, sent is not None
+        print(f'     {os.path.basename(out)}: {self.signame} to mpirun {delay:.2f} s after the first checkpoint '
+              f'inside the loading; mpirun ended {time.time() - (sent or t0):.1f} s later (rc {self.rc})')
+        self.log = open(os.path.join(out, 'log.lammps'), errors='replace').read()
+        self.match = STOP_LINE.search(self.log)
+        self.step = int(self.match.group(2)) if self.match else None
+
+    def require_stop(self):
+        """The stop step; fails the test when the run did not stop by itself on the signal."""
+        ok = self.sent and self.rc not in (0, None) and self.match is not None and self.match.group(1) == self.signame
+        assert ok, (('' if self.sent else f'no signal sent: the run ended or took {GUARD:.0f} s before its second '
+                     'checkpoint; ') + f'rc {self.rc}; the log ends:\n{self.log[-800:]}')
+        return self.step
+
+
+def resume(stopped, size):
+    """Resumes the stopped run from its newest checkpoint on its own rank count; returns the resume point."""
+    n, d_end, ck = size
+    r = subprocess.run([sys.executable, RESUME_POINT, stopped.out], capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout + r.stderr
+    step = int(r.stdout.split()[-1])
+    rc, text, secs = run(hload_cmd(stopped.out, n, d_end, *ck, '-var', 'resume', str(step), np=stopped.np),
+                         stopped.out, GUARD)
+    print(f'     {os.path.basename(stopped.out)} resumed from step {step}: {secs:.1f} s')
+    assert rc == 0, f'the resumed run did not end cleanly (exit {rc}):\n' + text[-2500:]
     return step
 
 
-def resume(tag, out, np, step):
-    r = subprocess.run([sys.executable, RESUME_POINT, out], capture_output=True, text=True)
-    if not check(f'{tag}: resume_point.py picks the stop step\'s checkpoint', r.returncode == 0 and
-                 int(r.stdout.split()[-1]) == step, r.stdout + r.stderr):
-        return False
-    rc, text, secs = run(hload_cmd(out, ARGS.n, ARGS.d_end, '-var', 'ckpt_every', str(ARGS.ckpt), '-var', 'resume',
-                                   str(step), np=np), out, GUARD)
-    print(f'     {tag} resumed from step {step}: {secs:.1f} s')
-    return check(f'{tag}: the resumed run ends cleanly', rc == 0, text[-2500:])
+@pytest.fixture(scope='module')
+def term(size, top, whole):
+    return Stopped(size, os.path.join(top, 'term'), 1, signal.SIGTERM)
 
 
-def main():
-    top = tempfile.mkdtemp(prefix='hload_signal_')
-    rnd = random.Random()
-    whole, rc, text = run_hload('whole', top, ARGS.n, ARGS.d_end, '-var', 'ckpt_every', str(ARGS.ckpt), guard=GUARD)
-    if not check('uninterrupted run ends cleanly', rc == 0, text[-2000:]):
-        return exit_code()
-    lw = loads(whole)
-
-    # SIGTERM to mpirun, 1 DEM rank
-    term = os.path.join(top, 'term')
-    rc, text, sent = stop_by_signal(term, 1, signal.SIGTERM, rnd)
-    step = check_stopped('SIGTERM', term, rc, text, sent, 'SIGTERM', reference=whole)
-    if step is None:
-        return exit_code()
-    lt = loads(term)
-    check('SIGTERM: the rows written before the stop are the uninterrupted run\'s, to all digits',
-          all(lt[s] == lw[s] for s in lt), '')
-    if resume('SIGTERM', term, 1, step):
-        lk = loads(term)
-        check('SIGTERM, resumed: the uninterrupted run\'s steps, none lost or repeated',
-              steps_in_file(term) == steps_in_file(whole), f'{steps_in_file(term)} vs {steps_in_file(whole)}')
-        check('SIGTERM, resumed: rows up to the stop step are the uninterrupted run\'s, to all digits',
-              all(lk.get(s) == lw[s] for s in lw if s <= step), '')
-        ls0 = int(float(next(l.split()[3] for l in open(os.path.join(term, 'checkpoint', 'loading.vars'))
-                             if l.startswith('variable ls0 '))))
-        split, rc, text = run_hload('split', top, ARGS.n, ARGS.d_end, '-var', 'ckpt_every', '0', '-var',
-                                    'load_split', str(step - ls0), guard=GUARD)
-        if check('the run split at the stop step ends cleanly', rc == 0, text[-2000:]):
-            lsp = loads(split)
-            after = [s for s in lw if s > step]
-            d_resume = max(abs(lk.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
-            d_boundary = max(abs(lsp.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
-            print(f'     largest load difference after step {step}: resumed - uninterrupted {d_resume:.4g} N; '
-                  f'split - uninterrupted {d_boundary:.4g} N (load at the end {lw[max(lw)]:.4g} N)')
-            check('SIGTERM, resumed: after the stop no farther from the uninterrupted run than a run boundary moves it',
-                  d_resume <= d_boundary, f'{d_resume} > {d_boundary}')
-
-    # SIGUSR1 to mpirun, 2 DEM ranks: forwarded at once, each rank may see it at another step
-    usr1 = os.path.join(top, 'usr1')
-    rc, text, sent = stop_by_signal(usr1, 2, signal.SIGUSR1, rnd)
-    step2 = check_stopped('SIGUSR1, 2 ranks', usr1, rc, text, sent, 'SIGUSR1', reference=whole)
-    if step2 is not None and resume('SIGUSR1, 2 ranks', usr1, 2, step2):
-        check('SIGUSR1, 2 ranks, resumed: the uninterrupted run\'s steps, none lost or repeated',
-              steps_in_file(usr1) == steps_in_file(whole), f'{steps_in_file(usr1)}')
-    return exit_code()
+@pytest.fixture(scope='module')
+def usr1(size, top, whole):
+    return Stopped(size, os.path.join(top, 'usr1'), 2, signal.SIGUSR1)
 
 
-if __name__ == '__main__':
-    sys.exit(main())
+@pytest.fixture(params=['term', 'usr1'])
+def stopped(request):
+    """each stopped run in turn (SIGTERM on 1 rank, SIGUSR1 on 2)"""
+    return request.getfixturevalue(request.param)
+
+
+def test_the_run_stops_by_itself_on_the_signal(stopped):
+    stopped.require_stop()
+
+
+def test_the_log_ends_with_the_stop_line(stopped):
+    stopped.require_stop()
+    last = stopped.log.rstrip().splitlines()[-1]
+    assert last.startswith('fix checkpoint: run stopped by'), f'the log ends with:\n{stopped.log[-400:]}'
+
+
+def test_the_stop_steps_checkpoint_is_complete(stopped):
+    step = stopped.require_stop()
+    ck = os.path.join(stopped.out, 'checkpoint')
+    names = os.listdir(ck)
+    assert f'hload_{step}.restart' in names and stopped.match.group(3).endswith(f'hload_{step}.restart'), names
+    assert not any(f.endswith('.tmp') for f in names), f'a half-written checkpoint is left: {names}'
+
+
+def test_the_partner_was_shut_down_by_the_dem_side(stopped):
+    stopped.require_stop()
+    assert re.search(r'shellfe partner: \d+ exchanges', stopped.text), \
+        f'no shutdown summary of the partner:\n{stopped.text[-1500:]}'
+
+
+def test_no_row_lost_before_the_stop(stopped, whole):
+    step = stopped.require_stop()
+    raw = open(os.path.join(stopped.out, 'load_displacement.csv')).read()
+    got = steps_in_file(stopped.out)
+    assert raw.endswith('\n'), f'load_displacement.csv ends in the middle of a row: {raw[-200:]!r}'
+    assert got == [s for s in steps_in_file(whole[0]) if s <= step], f'last rows {got[-3:]} (stop at {step})'
+
+
+def test_sigterm_rows_before_the_stop_are_the_uninterrupted_runs(term, whole):
+    term.require_stop()
+    lt, lw = loads(term.out), whole[1]
+    assert all(lt[s] == lw[s] for s in lt), 'the rows before the stop differ from the uninterrupted run\'s'
+
+
+@pytest.fixture(scope='module')
+def term_resumed(term, size, whole):
+    step = term.require_stop()
+    assert resume(term, size) == step, 'resume_point.py did not pick the stop step\'s checkpoint'
+    return step, loads(term.out)
+
+
+@pytest.fixture(scope='module')
+def usr1_resumed(usr1, size):
+    step = usr1.require_stop()
+    assert resume(usr1, size) == step, 'resume_point.py did not pick the stop step\'s checkpoint'
+    return step
+
+
+def test_sigterm_resumed_has_the_uninterrupted_runs_steps(term_resumed, term, whole):
+    assert steps_in_file(term.out) == steps_in_file(whole[0]), f'{steps_in_file(term.out)} vs {steps_in_file(whole[0])}'
+
+
+def test_sigterm_resumed_rows_up_to_the_stop_are_the_uninterrupted_runs(term_resumed, whole):
+    step, lk = term_resumed
+    lw = whole[1]
+    assert all(lk.get(s) == lw[s] for s in lw if s <= step)
+
+
+def test_sigterm_resumed_no_farther_than_a_run_boundary(term_resumed, term, size, top, whole):
+    step, lk = term_resumed
+    n, d_end, _ = size
+    lw = whole[1]
+    ls0 = int(float(next(l.split()[3] for l in open(os.path.join(term.out, 'checkpoint', 'loading.vars'))
+                         if l.startswith('variable ls0 '))))
+    split, rc, text = run_hload('split', top, n, d_end, '-var', 'ckpt_every', '0', '-var', 'load_split',
+                                str(step - ls0), guard=GUARD)
+    assert rc == 0, f'the run split at the stop step did not end cleanly (exit {rc}):\n' + text[-2000:]
+    lsp = loads(split)
+    after = [s for s in lw if s > step]
+    d_resume = max(abs(lk.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
+    d_boundary = max(abs(lsp.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
+    print(f'     largest load difference after step {step}: resumed - uninterrupted {d_resume:.4g} N; '
+          f'split - uninterrupted {d_boundary:.4g} N (load at the end {lw[max(lw)]:.4g} N)')
+    assert d_resume <= d_boundary, f'resumed {d_resume} N from the uninterrupted run, a run boundary {d_boundary} N'
+
+
+def test_sigusr1_two_ranks_resumed_has_the_uninterrupted_runs_steps(usr1_resumed, usr1, whole):
+    assert steps_in_file(usr1.out) == steps_in_file(whole[0]), f'{steps_in_file(usr1.out)}'
