@@ -21,7 +21,7 @@ import sys
 
 import pytest
 
-from dspile_checks import run_log, SHELLFE, SRC, option, run_hload, csv_columns, read_csv, run as run_guarded, \
+from dspile_checks import bad_input_runs, SHELLFE, SRC, option, run_hload, csv_columns, read_csv, run as run_guarded, \
     vtk_array
 
 C_FRAME = 0.03      # mm/N
@@ -141,14 +141,7 @@ BAD = {'negative_frame': (['-var', 'eff_frame', '-0.01'], ['ERROR', 'eff_frame',
 
 @pytest.fixture(scope='module')
 def bad_runs(hload):
-    done = {}
-
-    def get(tag):
-        if tag not in done:
-            out, rc, text = hload(tag, *BAD[tag][0])
-            done[tag] = (rc,) + run_log(out, text)
-        return done[tag]
-    return get
+    return bad_input_runs(hload, BAD)
 
 
 @pytest.mark.parametrize('tag', list(BAD))

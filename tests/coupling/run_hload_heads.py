@@ -22,7 +22,7 @@ import re
 
 import pytest
 
-from dspile_checks import run_log, option, run_hload, read_csv, vtk_array
+from dspile_checks import bad_input_runs, option, run_hload, read_csv, vtk_array
 
 GUARD = 600.0
 
@@ -115,14 +115,7 @@ BAD = {'head_unknown': (['-var', 'head', 'ideal'], ['ERROR', 'variable head = id
 
 @pytest.fixture(scope='module')
 def bad_runs(hload):
-    done = {}
-
-    def get(tag):
-        if tag not in done:
-            out, rc, text = hload(tag, *BAD[tag][0])
-            done[tag] = (rc,) + run_log(out, text)
-        return done[tag]
-    return get
+    return bad_input_runs(hload, BAD)
 
 
 @pytest.mark.parametrize('tag', list(BAD))

@@ -43,28 +43,16 @@ import time
 
 import pytest
 
-from dspile_checks import SRC, hload_cmd, option, read_csv, run, run_hload, run_log
+from dspile_checks import SRC, hload_checkpoint_size, hload_cmd, hload_loads, hload_steps, run, run_hload, run_log
 
 GUARD = 600.0
 RESUME_POINT = os.path.join(SRC, 'scripts', 'resume_point.py')
 
 
-def loads(out):
-    return {int(r['step']): r['load_N'] for r in read_csv(os.path.join(out, 'load_displacement.csv'))}
-
-
-def steps_in_file(out):
-    with open(os.path.join(out, 'load_displacement.csv')) as f:
-        return [int(l.split(',')[0]) for l in f if l[:1].isdigit()]
-
-
 @pytest.fixture(scope='module')
 def size(request):
     """N, d_end [m] and the checkpoint options of every run"""
-    n = int(option(request.config, 'particles', 'the particles of the specimen (--particles N)'))
-    d_end = float(option(request.config, 'd_end', 'the head displacement at the end (--d-end m)'))
-    ckpt = int(option(request.config, 'ckpt_every', 'the steps between checkpoints (--ckpt-every S)'))
-    return n, d_end, ['-var', 'ckpt_every', str(ckpt)]
+    return hload_checkpoint_size(request.config)
 
 
 @pytest.fixture(scope='module')
@@ -77,7 +65,7 @@ def whole(size, top):
     n, d_end, ck = size
     out, rc, text = run_hload('whole', top, n, d_end, *ck, guard=GUARD)
     assert rc == 0, f'uninterrupted run with checkpoints did not end cleanly (exit {rc}):\n' + text[-2000:]
-    return out, loads(out)
+    return out, hload_loads(out)
 
 
 @pytest.fixture(scope='module')
@@ -85,7 +73,7 @@ def single(size, top):
     n, d_end, _ = size
     out, rc, text = run_hload('single', top, n, d_end, '-var', 'ckpt_every', '0', guard=GUARD)
     assert rc == 0, f'uninterrupted run without checkpoints did not end cleanly (exit {rc}):\n' + text[-2000:]
-    return out, loads(out)
+    return out, hload_loads(out)
 
 
 def test_checkpoints_do_not_change_the_run(whole, single):
@@ -147,12 +135,12 @@ def resumed(size, killed, step):
     rc, text, secs = run(hload_cmd(killed[0], n, d_end, *ck, '-var', 'resume', str(step)), killed[0], GUARD)
     print(f'resumed run: {secs:.1f} s')
     assert rc == 0, f'the resumed run did not end cleanly (exit {rc}):\n' + text[-2500:]
-    return loads(killed[0])
+    return hload_loads(killed[0])
 
 
 def test_no_row_lost_or_repeated(whole, killed, resumed):
-    assert steps_in_file(killed[0]) == steps_in_file(whole[0]), \
-        f"the resumed file's steps are not the uninterrupted run's: {steps_in_file(killed[0])} vs {steps_in_file(whole[0])}"
+    assert hload_steps(killed[0]) == hload_steps(whole[0]), \
+        f"the resumed file's steps are not the uninterrupted run's: {hload_steps(killed[0])} vs {hload_steps(whole[0])}"
 
 
 def test_rows_up_to_checkpoint_identical(whole, resumed, step):
@@ -177,7 +165,7 @@ def d_boundary(size, top, whole, killed, step, after):
     split, rc, text = run_hload('split', top, n, d_end, '-var', 'ckpt_every', '0', '-var', 'load_split',
                                 str(step - ls0), guard=GUARD)
     assert rc == 0, f'the run split at the checkpoint step did not end cleanly (exit {rc}):\n' + text[-2000:]
-    lsp, lw = loads(split), whole[1]
+    lsp, lw = hload_loads(split), whole[1]
     return max(abs(lsp.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
 
 
@@ -197,7 +185,7 @@ def ranks2(size, top, whole, after):
     n, d_end, ck = size
     out, rc, text = run_hload('ranks2', top, n, d_end, *ck, guard=GUARD, np=2)
     assert rc == 0, f'the uninterrupted run on 2 ranks did not end cleanly (exit {rc}):\n' + text[-2000:]
-    lr2, lw = loads(out), whole[1]
+    lr2, lw = hload_loads(out), whole[1]
     return out, lr2, max(abs(lr2.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
 
 
@@ -209,12 +197,12 @@ def on2(size, killed, step, ranks2):
     rc, text, secs = run(hload_cmd(killed[1], n, d_end, *ck, '-var', 'resume', str(step), np=2), killed[1], GUARD)
     print(f'resumed on 2 ranks: {secs:.1f} s')
     assert rc == 0, f'the checkpoint of a 1-rank run does not resume on 2 ranks (exit {rc}):\n' + text[-2500:]
-    return loads(killed[1])
+    return hload_loads(killed[1])
 
 
 def test_resumed_on_2_ranks_same_steps(whole, killed, on2):
-    assert steps_in_file(killed[1]) == steps_in_file(whole[0]), \
-        f"resumed on 2 ranks: not the uninterrupted run's steps: {steps_in_file(killed[1])}"
+    assert hload_steps(killed[1]) == hload_steps(whole[0]), \
+        f"resumed on 2 ranks: not the uninterrupted run's steps: {hload_steps(killed[1])}"
 
 
 def test_resumed_on_2_ranks_within_boundary_and_rank_count(whole, step, after, d_boundary, ranks2, on2):
@@ -241,11 +229,11 @@ def test_resumed_on_1_rank_from_a_2_rank_checkpoint(size, top, ranks2, d_boundar
     print(f'the 2-rank run resumed on 1 rank from step {s1}: {secs:.1f} s')
     assert rc == 0 and s1 is not None, \
         f'the checkpoint of a 2-rank run does not resume on 1 rank (exit {rc}, step {s1}):\n' + text[-2500:]
-    l1 = loads(on1)
+    l1 = hload_loads(on1)
     after1 = [s for s in lr2 if s > s1]
     d_on1 = max(abs(l1.get(s, float('inf')) - lr2[s]) for s in after1) if after1 else 0.0
     print(f'after step {s1}: resumed on 1 rank - 2-rank uninterrupted {d_on1:.4g} N')
-    assert steps_in_file(on1) == steps_in_file(out2) and d_on1 <= d_boundary + d_ranks, \
+    assert hload_steps(on1) == hload_steps(out2) and d_on1 <= d_boundary + d_ranks, \
         "resumed on 1 rank: not the 2-rank run's steps, or farther from it than a run boundary and the rank count: " \
         f'{d_on1} > {d_boundary} + {d_ranks}'
 

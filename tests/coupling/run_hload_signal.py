@@ -33,29 +33,17 @@ import time
 
 import pytest
 
-from dspile_checks import SRC, hload_cmd, option, read_csv, run, run_hload
+from dspile_checks import SRC, hload_checkpoint_size, hload_cmd, hload_loads, hload_steps, run, run_hload
 
 GUARD = 600.0
 RESUME_POINT = os.path.join(SRC, 'scripts', 'resume_point.py')
 STOP_LINE = re.compile(r'fix checkpoint: run stopped by (SIG\w+) at step (\d+), after its checkpoint (\S+);')
 
 
-def loads(out):
-    return {int(r['step']): r['load_N'] for r in read_csv(os.path.join(out, 'load_displacement.csv'))}
-
-
-def steps_in_file(out):
-    with open(os.path.join(out, 'load_displacement.csv')) as f:
-        return [int(l.split(',')[0]) for l in f if l[:1].isdigit()]
-
-
 @pytest.fixture(scope='module')
 def size(request):
     """N, d_end [m] and the checkpoint options of every run"""
-    n = int(option(request.config, 'particles', 'the particles of the specimen (--particles N)'))
-    d_end = float(option(request.config, 'd_end', 'the head displacement at the end (--d-end m)'))
-    ckpt = int(option(request.config, 'ckpt_every', 'the steps between checkpoints (--ckpt-every S)'))
-    return n, d_end, ['-var', 'ckpt_every', str(ckpt)]
+    return hload_checkpoint_size(request.config)
 
 
 @pytest.fixture(scope='module')
@@ -68,7 +56,7 @@ def whole(size, top):
     n, d_end, ck = size
     out, rc, text = run_hload('whole', top, n, d_end, *ck, guard=GUARD)
     assert rc == 0, f'uninterrupted run did not end cleanly (exit {rc}):\n' + text[-2000:]
-    return out, loads(out)
+    return out, hload_loads(out)
 
 
 class Stopped:
@@ -166,14 +154,14 @@ def test_the_partner_was_shut_down_by_the_dem_side(stopped):
 def test_no_row_lost_before_the_stop(stopped, whole):
     step = stopped.require_stop()
     raw = open(os.path.join(stopped.out, 'load_displacement.csv')).read()
-    got = steps_in_file(stopped.out)
+    got = hload_steps(stopped.out)
     assert raw.endswith('\n'), f'load_displacement.csv ends in the middle of a row: {raw[-200:]!r}'
-    assert got == [s for s in steps_in_file(whole[0]) if s <= step], f'last rows {got[-3:]} (stop at {step})'
+    assert got == [s for s in hload_steps(whole[0]) if s <= step], f'last rows {got[-3:]} (stop at {step})'
 
 
 def test_sigterm_rows_before_the_stop_are_the_uninterrupted_runs(term, whole):
     term.require_stop()
-    lt, lw = loads(term.out), whole[1]
+    lt, lw = hload_loads(term.out), whole[1]
     assert all(lt[s] == lw[s] for s in lt), 'the rows before the stop differ from the uninterrupted run\'s'
 
 
@@ -181,7 +169,7 @@ def test_sigterm_rows_before_the_stop_are_the_uninterrupted_runs(term, whole):
 def term_resumed(term, size, whole):
     step = term.require_stop()
     assert resume(term, size) == step, 'resume_point.py did not pick the stop step\'s checkpoint'
-    return step, loads(term.out)
+    return step, hload_loads(term.out)
 
 
 @pytest.fixture(scope='module')
@@ -192,7 +180,7 @@ def usr1_resumed(usr1, size):
 
 
 def test_sigterm_resumed_has_the_uninterrupted_runs_steps(term_resumed, term, whole):
-    assert steps_in_file(term.out) == steps_in_file(whole[0]), f'{steps_in_file(term.out)} vs {steps_in_file(whole[0])}'
+    assert hload_steps(term.out) == hload_steps(whole[0]), f'{hload_steps(term.out)} vs {hload_steps(whole[0])}'
 
 
 def test_sigterm_resumed_rows_up_to_the_stop_are_the_uninterrupted_runs(term_resumed, whole):
@@ -210,7 +198,7 @@ def test_sigterm_resumed_no_farther_than_a_run_boundary(term_resumed, term, size
     split, rc, text = run_hload('split', top, n, d_end, '-var', 'ckpt_every', '0', '-var', 'load_split',
                                 str(step - ls0), guard=GUARD)
     assert rc == 0, f'the run split at the stop step did not end cleanly (exit {rc}):\n' + text[-2000:]
-    lsp = loads(split)
+    lsp = hload_loads(split)
     after = [s for s in lw if s > step]
     d_resume = max(abs(lk.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
     d_boundary = max(abs(lsp.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
@@ -220,4 +208,4 @@ def test_sigterm_resumed_no_farther_than_a_run_boundary(term_resumed, term, size
 
 
 def test_sigusr1_two_ranks_resumed_has_the_uninterrupted_runs_steps(usr1_resumed, usr1, whole):
-    assert steps_in_file(usr1.out) == steps_in_file(whole[0]), f'{steps_in_file(usr1.out)}'
+    assert hload_steps(usr1.out) == hload_steps(whole[0]), f'{hload_steps(usr1.out)}'

@@ -196,3 +196,35 @@ def run_log(out, text):
     path = os.path.join(out, 'log.lammps')
     log = text + (open(path, errors='replace').read() if os.path.exists(path) else '')
     return log, [l for l in log.splitlines() if 'ERROR' in l]
+
+
+def bad_input_runs(hload, table):
+    """get(tag): the run of table[tag][0] (extra -var pairs) made by hload(tag, *extra) once, on first use, as
+    (exit code, log, ERROR lines): the bad-input cases of the run_hload_*.py modules"""
+    done = {}
+
+    def get(tag):
+        if tag not in done:
+            out, rc, text = hload(tag, *table[tag][0])
+            done[tag] = (rc,) + run_log(out, text)
+        return done[tag]
+    return get
+
+
+def hload_loads(out):
+    """step -> load [N] of an in.hload run's load_displacement.csv"""
+    return {int(r['step']): r['load_N'] for r in read_csv(os.path.join(out, 'load_displacement.csv'))}
+
+
+def hload_steps(out):
+    """the steps of load_displacement.csv's rows, in file order (a row lost or repeated shows here)"""
+    with open(os.path.join(out, 'load_displacement.csv')) as f:
+        return [int(l.split(',')[0]) for l in f if l[:1].isdigit()]
+
+
+def hload_checkpoint_size(config):
+    """N, d_end [m] and the checkpoint -var pair of the checkpoint tests (--particles, --d-end, --ckpt-every)"""
+    n = int(option(config, 'particles', 'the particles of the specimen (--particles N)'))
+    d_end = float(option(config, 'd_end', 'the head displacement at the end (--d-end m)'))
+    ckpt = int(option(config, 'ckpt_every', 'the steps between checkpoints (--ckpt-every S)'))
+    return n, d_end, ['-var', 'ckpt_every', str(ckpt)]
