@@ -9,6 +9,8 @@ Cases:
   stale_stl       the mesh fix reads a contact-face file of another mesh: refused before the first step.
   partner_abort   the structure aborts at step 20: the DEM side's ERROR quotes the reason and the step.
   partner_hangs   the structure never answers at step 20: the DEM side stops with a timeout ERROR naming the step.
+                  After either failure the log keeps its thermo rows of steps 0 and 10 and the ERROR, the dump its
+                  frames 0 and 10, the fix print file its line of step 10.
   partner_dies    the structure process exits at step 20 without a word: the run ends with a non-zero status.
   partner_nan     the structure answers a NaN position at step 20: the DEM side stops with an ERROR naming the value,
                   the FE node and the step, the structure ends on the DEM side's Abort; the dump, the fix print
@@ -244,51 +246,65 @@ def test_stale_stl(mock, work):
     expect_error('stale_stl', c, spawn_cmd(c, inp), ['not the one generated from this FE mesh'])
 
 
-def test_partner_abort(mock, work):
-    c = case_dir(work, 'abort')
-    inp = write_input(c, 'in.case', spawn_partner(mock, PLATE + ' --abort-at-step 20'))
-    expect_error('partner_abort', c, spawn_cmd(c, inp), ['aborted', 'at step 20', 'failure requested at step 20'])
+# The partner fails at step 20, after the outputs of steps 0 and 10 are written: it hangs (timeout 2 s), or it
+# aborts the coupling with a reason. Both end the run through error->one and MPI_Abort, which does not flush stdio
+# buffers; the fix flushes every stream first, so what was written before the failure is kept.
+FAULTS = {'hangs': (' --hang-at-step 20', ['coupling timeout', 'at step 20', 'after 2 s',
+                                            'node positions and velocities']),
+          'aborts': (' --abort-at-step 20', ['aborted', 'at step 20', 'failure requested at step 20'])}
 
 
 @pytest.fixture(scope='module')
-def hang(mock, work):
-    """the structure never answers at step 20 (timeout 2 s): folder, seconds"""
-    c = case_dir(work, 'hang')
-    inp = write_input(c, 'in.case', spawn_partner(mock, PLATE + ' --hang-at-step 20'), timeout=2)
-    # outputs up to step 10: a timeout ends the run through error->one and MPI_Abort, which does not flush
-    # stdio buffers; the fix flushes every stream first, so what was written before the failure is kept
-    outputs = ('dump dmp all custom 10 particles.dump id x y z\n'
-               'variable st equal step\nfix prt all print 10 "STEP ${st}" file cpl.txt screen no\n')
-    text = open(inp).read().replace('thermo 250\n', 'thermo 10\n' + outputs)
-    open(inp, 'w').write(text)
-    rc, out, t = expect_error('partner_hangs', c, spawn_cmd(c, inp),
-                              ['coupling timeout', 'at step 20', 'after 2 s', 'node positions and velocities'])
-    return c, t
+def faults(mock, work):
+    """faults(name): the run of FAULTS[name] (made once, on first use): folder, seconds"""
+    done = {}
+
+    def get(name):
+        if name not in done:
+            c = case_dir(work, name)
+            inp = write_input(c, 'in.case', spawn_partner(mock, PLATE + FAULTS[name][0]), timeout=2)
+            outputs = ('dump dmp all custom 10 particles.dump id x y z\n'
+                       'variable st equal step\nfix prt all print 10 "STEP ${st}" file cpl.txt screen no\n')
+            text = open(inp).read().replace('thermo 250\n', 'thermo 10\n' + outputs)
+            open(inp, 'w').write(text)
+            rc, out, t = expect_error('partner_' + name, c, spawn_cmd(c, inp), FAULTS[name][1])
+            done[name] = c, t
+        return done[name]
+    return get
 
 
-def test_partner_hangs_waited_the_timeout(hang):
-    assert hang[1] >= 2.0, f'partner_hangs ended after {hang[1]:.2f} s, before the 2 s timeout'
+@pytest.fixture(params=list(FAULTS))
+def fault(request, faults):
+    """each partner failure in turn: name, folder"""
+    return request.param, faults(request.param)[0]
 
 
-def test_partner_hangs_log_kept(hang):
-    c = hang[0]
+def test_partner_hangs_waited_the_timeout(faults):
+    t = faults('hangs')[1]
+    assert t >= 2.0, f'partner_hangs ended after {t:.2f} s, before the 2 s timeout'
+
+
+def test_partner_failure_log_kept(fault):
+    name, c = fault
     logfile = os.path.join(c, 'log.liggghts')   # LIGGGHTS' default log name
     log = open(logfile, errors='replace').read() if os.path.exists(logfile) else ''
     rows = [l.split()[0] for l in thermo_lines(log)]
-    assert rows[:2] == ['0', '10'] and 'coupling timeout' in log, \
-        'partner_hangs: the log lost the thermo rows of steps 0 and 10 or the timeout ERROR: ' \
+    assert rows[:2] == ['0', '10'] and FAULTS[name][1][0] in log, \
+        f'partner_{name}: the log lost the thermo rows of steps 0 and 10 or the ERROR: ' \
         f'rows {rows}; files {sorted(os.listdir(c))}; log ends: {log[-600:]}'
 
 
-def test_partner_hangs_dump_kept(hang):
-    dump = open(os.path.join(hang[0], 'particles.dump')).read().splitlines()
+def test_partner_failure_dump_kept(fault):
+    name, c = fault
+    dump = open(os.path.join(c, 'particles.dump')).read().splitlines()
     frames = [int(dump[i + 1]) for i, l in enumerate(dump) if l.startswith('ITEM: TIMESTEP')]
-    assert frames == [0, 10], f'partner_hangs: dump frames {frames}, wanted [0, 10]'
+    assert frames == [0, 10], f'partner_{name}: dump frames {frames}, wanted [0, 10]'
 
 
-def test_partner_hangs_print_file_kept(hang):
-    prt = open(os.path.join(hang[0], 'cpl.txt')).read().splitlines()
-    assert [l for l in prt if l.startswith('STEP')] == ['STEP 10'], f'partner_hangs: fix print file {prt}'
+def test_partner_failure_print_file_kept(fault):
+    name, c = fault
+    prt = open(os.path.join(c, 'cpl.txt')).read().splitlines()
+    assert [l for l in prt if l.startswith('STEP')] == ['STEP 10'], f'partner_{name}: fix print file {prt}'
 
 
 def test_partner_dies(mock, work):
