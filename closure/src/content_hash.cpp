@@ -69,6 +69,14 @@ void walk(const std::string& file, std::map<std::string, std::string>& vars, std
       // an index variable's first definition is its default (a -var on the command line comes first)
       std::string name, style, value;
       ls >> name >> style >> value;
+      // ${out} is the run's own folder, which the runner always gives: what is read from it is an output
+      if (name == "out") continue;
+      if (style == "string" && !value.empty() && value[0] != '"' && value[0] != '\'') {
+        // a string variable may name a path in the run's own folder (in.hload: ck_dir = ${out}/checkpoint,
+        // cpl_file = ${out}/couple.in) that an include then uses; the last definition wins, as in LIGGGHTS
+        vars[name] = substitute_names(value, vars);
+        continue;
+      }
       if (style != "index" || value.empty()) continue;
       const std::string v = substitute_names(value, vars);
       defaults.emplace(name, v);
@@ -81,6 +89,7 @@ void walk(const std::string& file, std::map<std::string, std::string>& vars, std
     // the inputs already hashed: not an input
     if (arg.rfind("${out}/", 0) == 0) continue;
     std::string path = substitute_names(arg, vars);
+    if (path.rfind("${out}/", 0) == 0) continue;   // the same, named through a string variable
     if (path.find('$') != std::string::npos) unresolved.insert(path);
     else walk(path, vars, seen, unresolved, defaults);
   }

@@ -174,7 +174,9 @@ RunResult ModelRunner::run_one(const RunRequest& r, const std::string& check_fil
   std::snprintf(tmpl, sizeof tmpl, "%s/%s.tmp.XXXXXX", cache_root_.c_str(), k.c_str());
   if (!mkdtemp(tmpl)) throw ClosureError(std::string(tmpl) + ": cannot create a run folder");
   const std::string tmp_dir = tmpl;
-  const std::string cmd = command(r, tmp_dir);
+  // the command runs inside the run folder, so it is given that folder by its absolute path (the cache may be
+  // named relative to the working directory)
+  const std::string cmd = command(r, std::filesystem::absolute(tmp_dir).string());
   {
     std::ofstream f(tmp_dir + "/command.sh");
     f << "#!/bin/sh\n# dspile-closure run, key " << k << "\ncd " << shell_quote(tmp_dir) << " && " << cmd << "\n";

@@ -83,7 +83,7 @@ T_REF = student_t_quantile(2.0, K - 1)
 def tool(closure, args, out):
     # run from the repository top, as doc/closure.md does (the reports name paths relative to it)
     r = subprocess.run([closure] + args + ['--out', out], capture_output=True, text=True, cwd=TOP)
-    rep = os.path.join(out, 'closure_report.json')
+    rep = os.path.join(TOP, out, 'closure_report.json')   # out may be relative to TOP
     return r, (json.load(open(rep)) if os.path.exists(rep) else None)
 
 
@@ -516,3 +516,22 @@ def test_changed_model_binary_nothing_reused(closure, private):
     r, third = tool(closure, run, os.path.join(priv, 'o3'))
     assert third and third['runs_done'] == first['runs_done'], 'changed model binary: ' + \
         (third and 'done %d reused %d' % (third['runs_done'], third['runs_reused']) or r.stderr[-500:])
+
+
+def test_every_project_input_can_be_hashed(closure, private):
+    # The cache key hashes each input with the files it includes. in.hload includes files of its own run folder
+    # through string variables (${ck_dir}/..., ${cpl_file}); they are outputs, not inputs, and must not stop the
+    # key. The fake model runs, but the key walks the project's three real inputs.
+    priv, run, first = private
+    text = open(os.path.join(priv, 'setup.cfg')).read()
+    line = next(l for l in text.splitlines() if l.startswith('hashed_inputs'))
+    text = text.replace(line, 'hashed_inputs = ./inputs/in.triaxial ./inputs/in.hload ./inputs/in.density')
+    open(os.path.join(priv, 'setup_all_inputs.cfg'), 'w').write(text)
+    args = [a if not a.endswith('setup.cfg') else os.path.join(priv, 'setup_all_inputs.cfg') for a in run]
+    # a new cache, named relative to the working directory as doc/closure.md does: each run is given its folder
+    # by an absolute path, since it runs inside it
+    cache = args.index('--cache') + 1
+    args[cache] = os.path.relpath(os.path.join(priv, 'cache_all_inputs'), TOP)
+    r, rep = tool(closure, args, os.path.relpath(os.path.join(priv, 'o_all_inputs'), TOP))
+    assert 'unknown variables' not in r.stderr, r.stderr[-800:]
+    assert rep and rep['runs_done'] == first['runs_done'], 'all inputs hashed: ' + r.stderr[-800:]
