@@ -2,17 +2,17 @@
 # Coupling-overhead benchmark (goal: coupled >= 0.9 of rigid): DEM throughput of the horizontal loading test's
 # loading stage with the plates coupled to shellfe against the same run with the plates as rigid meshes, and how the
 # time per exchange grows with the plate mesh (elements per plate: 120, 300 = the paper's, 1200, 4800).
-# The specimen is in.hload's with the Toyoura PSD scaled 36x and N = 1500 (the most the insertion box holds at
-# that scale; a smaller, coarser specimen than the 10000 at 21x), loaded to d_end; the preparation is the same in
+# The specimen is in.hload's with the Toyoura PSD scaled 36x and N = 2000 (which fill the box at the test's
+# porosity at that scale, as 10000 do at 21x; a smaller, coarser specimen), loaded to d_end; the preparation is the same in
 # every run and not timed (LIGGGHTS' last "Loop time" is
 # the loading stage's). fix shell/couple and shellfe report where the coupling time went (gather, partner wait,
 # FE solves). Prints a table and appends it to bench/results.md with the machine and date.
-# usage: bench/coupling_overhead.sh [N (1500)] [d_end m (0.003)] [ranks (2)]
+# usage: bench/coupling_overhead.sh [N (2000)] [d_end m (0.003)] [ranks (2)]
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 top=$(cd "$here/.." && pwd)
 source "$top/scripts/env.sh"
-N=${1:-1500}; d_end=${2:-0.003}; np=${3:-2}
+N=${1:-2000}; d_end=${2:-0.003}; np=${3:-2}
 work=$(mktemp -d)
 run() {  # name plates div_w div_h [more lmp arguments]
   local out="$work/$1"; mkdir -p "$out"

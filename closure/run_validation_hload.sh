@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Validation of dspile-closure on the coupled horizontal loading test (undeclared effects): "measured" data from the
-# model (closure/setups/hload.cfg, 1500 particles) with one catalog effect at a strength the tool is not told, on a
+# model (closure/setups/hload.cfg, 2000 particles) with one catalog effect at a strength the tool is not told, on a
 # packing it never sees, with noise at the data's uncertainty (load +-15 N); plus a no-effect control and an
 # out-of-catalog change (the sand's contact modulus emod doubled). Then the table.
 #

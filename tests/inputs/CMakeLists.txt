@@ -10,3 +10,6 @@ dspile_add_pytest(NAME inputs_bad_variables_each FILE ${CMAKE_CURRENT_SOURCE_DIR
   OPTIONS --each PROCESSORS 1 LABELS inputs)
 # the table reader itself: strict numbers, each type's check and message, malformed tables
 dspile_add_gtest(NAME inputs_variable_table_reader SOURCES test_variable_table.cpp LABELS inputs quick)
+# in.hload refuses an N that does not fill its box at a porosity the preparation can reach (two runs, seconds each)
+dspile_add_pytest(NAME inputs_hload_fill FILE ${CMAKE_CURRENT_SOURCE_DIR}/check_hload_fill.py
+  PROCESSORS 1 LABELS inputs quick)
