@@ -46,28 +46,10 @@ struct Case {
 };
 
 Problem sze(int tangent_reuse) {
-  Problem p = cantilever(10, 1, 0.1, 1.2e6, 0.0, 16, 1);
-  p.analysis.nonlinear = true;
+  Problem p = sze_cantilever(1, 4.0);
   p.analysis.steps = 10;
   p.analysis.tangent_reuse = tangent_reuse;
   p.analysis.max_iter = 60;
-  NodalLoad f;
-  f.set = "tip";
-  f.total = true;
-  f.value(UZ) = 4.0;
-  p.loads.push_back(f);
-  return p;
-}
-
-Problem rollup() {
-  const double L = 10, b = 1, t = 0.1, E = 1.2e6, I = b * t * t * t / 12;
-  Problem p = cantilever(L, b, t, E, 0.0, 20, 1);
-  p.analysis.nonlinear = true;
-  NodalLoad f;
-  f.set = "tip";
-  f.total = true;
-  f.value(RY) = 2 * M_PI * E * I / L;
-  p.loads.push_back(f);
   return p;
 }
 
@@ -93,7 +75,7 @@ int run(int n_solves, const std::string &only) {
   std::vector<Case> cases;
   cases.push_back({"sze_end_shear", sze(0), once});
   cases.push_back({"sze_end_shear_modified", sze(4), once});
-  cases.push_back({"rollup_end_moment", rollup(), [](Solver &s, std::vector<std::vector<Vec3>> &u, int &its, int &n) {
+  cases.push_back({"rollup_end_moment", end_moment_rollup(), [](Solver &s, std::vector<std::vector<Vec3>> &u, int &its, int &n) {
                      s.set_load_factor(0.5);
                      its += s.solve_static(10).iterations;
                      u.push_back(s.displacements());

@@ -23,6 +23,34 @@ inline Problem cantilever(double L, double b, double t, double E, double nu, int
   return p;
 }
 
+// An end load on the cantilever's "tip" set: value on dof is the total, shared by the tip nodes.
+inline void add_tip_load(Problem &p, int dof, double value) {
+  NodalLoad f;
+  f.set = "tip";
+  f.total = true;
+  f.value(dof) = value;
+  p.loads.push_back(f);
+}
+
+// Sze, Liu & Lo 2004 (Finite Elem. Anal. Des. 40:1551) cantilever strip, geometrically nonlinear: L 10, b 1, t 0.1,
+// E 1.2e6, nu 0, 16 x ny elements, total end shear P along z. Load steps and iteration limits are the caller's.
+inline Problem sze_cantilever(int ny, double P) {
+  Problem p = cantilever(10, 1, 0.1, 1.2e6, 0.0, 16, ny);
+  p.analysis.nonlinear = true;
+  add_tip_load(p, UZ, P);
+  return p;
+}
+
+// End-moment roll-up of the same strip (20 x 1 elements, nonlinear): M = 2 pi E I / L (I = b t^3 / 12) bends it
+// into a full circle, so the tip comes back to the root.
+inline Problem end_moment_rollup() {
+  const double L = 10, b = 1, t = 0.1, E = 1.2e6, I = b * t * t * t / 12;
+  Problem p = cantilever(L, b, t, E, 0.0, 20, 1);
+  p.analysis.nonlinear = true;
+  add_tip_load(p, RY, 2 * M_PI * E * I / L);  // theta_y > 0 turns the strip toward -z
+  return p;
+}
+
 // The paper's plate alone (test_nonlinear.cpp): 60 mm wide, 160 mm free height, 0.5 mm aluminium (E 7e10, nu 0.3),
 // 6 x 16 elements in the y-z plane, clamped at the bottom (node set "pile.v0"), the head ("pile.v1") moved by d in X;
 // guided: head rotation RY held; hold_z: head held in Z.
@@ -101,6 +129,26 @@ inline Problem pinched_cylinder(int n) {
   return p;
 }
 
+// The quarter hemispheres' shared part (x >= 0, y >= 0, radius R): symmetry on the planes x = 0 ("sym_x") and
+// y = 0 ("sym_y"), and the unit radial pinch, outward at "Px" = (R, 0, 0) and inward at "Py" = (0, R, 0). The caller
+// adds the support that removes the rigid vertical translation.
+inline void add_quarter_symmetry_and_pinch(Problem &p, double R) {
+  auto &m = p.mesh;
+  m.node_sets["sym_x"] = nodes_where(m, [](const Eigen::Vector3d &x) { return std::abs(x.x()) < 1e-9; });
+  m.node_sets["sym_y"] = nodes_where(m, [](const Eigen::Vector3d &x) { return std::abs(x.y()) < 1e-9; });
+  m.node_sets["Px"] = {nearest_node(m, Eigen::Vector3d(R, 0, 0))};
+  m.node_sets["Py"] = {nearest_node(m, Eigen::Vector3d(0, R, 0))};
+  fix(p, "sym_x", {UX, RY, RZ});
+  fix(p, "sym_y", {UY, RX, RZ});
+  NodalLoad fx, fy;
+  fx.set = "Px";
+  fx.value(UX) = 1.0;
+  fy.set = "Py";
+  fy.value(UY) = -1.0;
+  p.loads.push_back(fx);
+  p.loads.push_back(fy);
+}
+
 // Closed pinched hemisphere, quarter model (x >= 0, y >= 0, z >= 0 with the pole on z): three cube-sphere patches
 // of n x n elements each (equi-angular). Unit radial loads: outward at (R, 0, 0), inward at (0, R, 0)
 // (full-model loads of 2, as in MacNeal & Harder 1985). Node sets "Px", "Py".
@@ -115,21 +163,9 @@ inline Problem hemisphere(int n) {
   add_mapped_patch(p.mesh, n, n, [&](double s, double t) { return onsphere({cube(t), 1, cube(s)}); });
   add_mapped_patch(p.mesh, n, n, [&](double s, double t) { return onsphere({cube(s), cube(t), 1}); });
   auto &m = p.mesh;
-  m.node_sets["sym_x"] = nodes_where(m, [](const Eigen::Vector3d &x) { return std::abs(x.x()) < 1e-9; });
-  m.node_sets["sym_y"] = nodes_where(m, [](const Eigen::Vector3d &x) { return std::abs(x.y()) < 1e-9; });
   m.node_sets["pole"] = {nearest_node(m, Eigen::Vector3d(0, 0, R))};
-  m.node_sets["Px"] = {nearest_node(m, Eigen::Vector3d(R, 0, 0))};
-  m.node_sets["Py"] = {nearest_node(m, Eigen::Vector3d(0, R, 0))};
-  fix(p, "sym_x", {UX, RY, RZ});
-  fix(p, "sym_y", {UY, RX, RZ});
+  add_quarter_symmetry_and_pinch(p, R);
   fix(p, "pole", {UZ});  // removes the rigid vertical translation; the loads are self-equilibrated
-  NodalLoad fx, fy;
-  fx.set = "Px";
-  fx.value(UX) = 1.0;
-  fy.set = "Py";
-  fy.value(UY) = -1.0;
-  p.loads.push_back(fx);
-  p.loads.push_back(fy);
   return p;
 }
 
@@ -143,21 +179,8 @@ inline Problem hemisphere_with_hole(int n) {
     const double az = s * M_PI / 2, lat = t * 72.0 * M_PI / 180;
     return Eigen::Vector3d(R * std::cos(lat) * std::cos(az), R * std::cos(lat) * std::sin(az), R * std::sin(lat));
   });
-  auto &m = p.mesh;
-  m.node_sets["sym_x"] = nodes_where(m, [](const Eigen::Vector3d &x) { return std::abs(x.x()) < 1e-9; });
-  m.node_sets["sym_y"] = nodes_where(m, [](const Eigen::Vector3d &x) { return std::abs(x.y()) < 1e-9; });
-  m.node_sets["Px"] = {nearest_node(m, Eigen::Vector3d(R, 0, 0))};
-  m.node_sets["Py"] = {nearest_node(m, Eigen::Vector3d(0, R, 0))};
-  fix(p, "sym_x", {UX, RY, RZ});
-  fix(p, "sym_y", {UY, RX, RZ});
+  add_quarter_symmetry_and_pinch(p, R);
   fix(p, "Px", {UZ});
-  NodalLoad fx, fy;
-  fx.set = "Px";
-  fx.value(UX) = 1.0;
-  fy.set = "Py";
-  fy.value(UY) = -1.0;
-  p.loads.push_back(fx);
-  p.loads.push_back(fy);
   return p;
 }
 

@@ -94,11 +94,7 @@ TEST(ShellApi, QuadMeshFileMatchesGenerator) {
                             "\nfix root clamp\nforce tip total 0 0 -1\npressure all 10\nanalysis static linear\n";
   Problem m = parse_input(input);
   ASSERT_EQ(m.mesh.nodes.size(), g.mesh.nodes.size());
-  NodalLoad f;
-  f.set = "tip";
-  f.total = true;
-  f.value(UZ) = -1;
-  g.loads.push_back(f);
+  add_tip_load(g, UZ, -1);
   std::vector<int> all(g.mesh.quads.size());
   for (size_t e = 0; e < all.size(); ++e) all[e] = (int)e;
   g.mesh.element_sets["all"] = all;

@@ -14,11 +14,7 @@ static double measured_period(bool nonlinear, double rho_inf = 1.0) {
   p.density = rho;
   p.analysis.nonlinear = nonlinear;
   p.analysis.rho_inf = rho_inf;  // 1: no numerical damping
-  NodalLoad f;
-  f.set = "tip";
-  f.total = true;
-  f.value(UZ) = 1.0;  // static tip deflection ~ 0.1 mm (linear regime)
-  p.loads.push_back(f);
+  add_tip_load(p, UZ, 1.0);  // static tip deflection ~ 0.1 mm (linear regime)
   const double I = b * t * t * t / 12, f1 = 1.875104 * 1.875104 / (2 * M_PI * L * L) * std::sqrt(E * I / (rho * b * t));
   const double T1 = 1 / f1, dt = T1 / 80;
   Solver s(p, PETSC_COMM_WORLD);
@@ -59,11 +55,7 @@ TEST(ShellDynamic, EnergyConservedWithoutNumericalDamping) {
   Problem p = cantilever(L, b, t, E, 0.0, nx, 1);
   p.density = rho;
   p.analysis.rho_inf = 1.0;
-  NodalLoad f;
-  f.set = "tip";
-  f.total = true;
-  f.value(UZ) = 1.0;
-  p.loads.push_back(f);
+  add_tip_load(p, UZ, 1.0);
   Solver s(p, PETSC_COMM_WORLD);
   s.solve_static();
   // lumped masses rho t A / 4 per element node

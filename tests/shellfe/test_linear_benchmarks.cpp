@@ -21,11 +21,7 @@ TEST(ShellLinear, CantileverTipShearAndMoment) {
   const double L = 1, b = 0.1, t = 0.01, E = 1e9, I = b * t * t * t / 12;
   {
     Problem p = cantilever(L, b, t, E, 0.0, 20, 2);
-    NodalLoad f;
-    f.set = "tip";
-    f.total = true;
-    f.value(UZ) = -1.0;
-    p.loads.push_back(f);
+    add_tip_load(p, UZ, -1.0);
     Solver s(p, PETSC_COMM_WORLD);
     s.solve_static();
     const double w = tip_mean(s, "tip", 2), ref = -1.0 * L * L * L / (3 * E * I);
@@ -35,11 +31,7 @@ TEST(ShellLinear, CantileverTipShearAndMoment) {
   }
   {
     Problem p = cantilever(L, b, t, E, 0.0, 20, 2);
-    NodalLoad f;
-    f.set = "tip";
-    f.total = true;
-    f.value(RY) = 1.0;  // moment about +y: theta_y = -dw/dx, so the tip moves to -z
-    p.loads.push_back(f);
+    add_tip_load(p, RY, 1.0);  // moment about +y: theta_y = -dw/dx, so the tip moves to -z
     Solver s(p, PETSC_COMM_WORLD);
     s.solve_static();
     const double w = tip_mean(s, "tip", 2), ref = -1.0 * L * L / (2 * E * I);

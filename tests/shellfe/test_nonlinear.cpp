@@ -18,17 +18,11 @@ static Vec3 mean_disp(const Solver &s, const std::string &set) {
   return m / s.node_set(set).size();
 }
 
-// Sze, Liu & Lo 2004 (Finite Elem. Anal. Des. 40:1551), cantilever strip L 10, b 1, t 0.1, E 1.2e6, nu 0, end
-// shear P = 4: tip -3.286 along the axis and 6.698 transverse (their 16 x 1 S4R mesh reference).
+// Sze, Liu & Lo 2004 cantilever strip (sze_cantilever, benchmarks.h), end shear P = 4: tip -3.286 along the axis
+// and 6.698 transverse (their 16 x 1 S4R mesh reference).
 TEST_P(ShellNonlinear, SzeCantileverEndShear) {
-  Problem p = cantilever(10, 1, 0.1, 1.2e6, 0.0, 16, 1);
-  p.analysis.nonlinear = true;
+  Problem p = sze_cantilever(1, 4.0);
   p.analysis.steps = 10;
-  NodalLoad f;
-  f.set = "tip";
-  f.total = true;
-  f.value(UZ) = 4.0;
-  p.loads.push_back(f);
   Solver s(p, PETSC_COMM_WORLD);
   const SolveInfo info = s.solve_static();
   const Vec3 u = mean_disp(s, "tip");
@@ -42,15 +36,9 @@ TEST_P(ShellNonlinear, SzeCantileverEndShear) {
 // The same problem in one load step that Newton cannot do in 8 iterations: with cutbacks the step is halved until
 // it converges, and the answer is the same benchmark value; without cutbacks it fails with a clear error.
 TEST_P(ShellNonlinear, SzeCantileverWithCutbacks) {
-  Problem p = cantilever(10, 1, 0.1, 1.2e6, 0.0, 16, 1);
-  p.analysis.nonlinear = true;
+  Problem p = sze_cantilever(1, 4.0);
   p.analysis.steps = 1;
   p.analysis.max_iter = 8;
-  NodalLoad f;
-  f.set = "tip";
-  f.total = true;
-  f.value(UZ) = 4.0;
-  p.loads.push_back(f);
   {
     Solver s(p, PETSC_COMM_WORLD);
     EXPECT_THROW(s.solve_static(), Error);
@@ -66,16 +54,10 @@ TEST_P(ShellNonlinear, SzeCantileverWithCutbacks) {
 
 // Modified Newton (tangent kept for up to 4 iterations): same benchmark answer.
 TEST_P(ShellNonlinear, SzeCantileverModifiedNewton) {
-  Problem p = cantilever(10, 1, 0.1, 1.2e6, 0.0, 16, 1);
-  p.analysis.nonlinear = true;
+  Problem p = sze_cantilever(1, 4.0);
   p.analysis.steps = 10;
   p.analysis.tangent_reuse = 4;
   p.analysis.max_iter = 60;
-  NodalLoad f;
-  f.set = "tip";
-  f.total = true;
-  f.value(UZ) = 4.0;
-  p.loads.push_back(f);
   Solver s(p, PETSC_COMM_WORLD);
   const SolveInfo info = s.solve_static();
   const Vec3 u = mean_disp(s, "tip");
@@ -87,15 +69,8 @@ TEST_P(ShellNonlinear, SzeCantileverModifiedNewton) {
 // End moment M = 2 pi E I / L bends the strip into a full circle: the tip comes back to the root with its
 // rotation 2 pi (identity); at half the moment the tip is at x = 0, z = -2 L / pi (half circle).
 TEST_P(ShellNonlinear, EndMomentRollUp) {
-  const double L = 10, b = 1, t = 0.1, E = 1.2e6, I = b * t * t * t / 12, Mfull = 2 * M_PI * E * I / L;
-  Problem p = cantilever(L, b, t, E, 0.0, 20, 1);
-  p.analysis.nonlinear = true;
-  NodalLoad f;
-  f.set = "tip";
-  f.total = true;
-  f.value(RY) = Mfull;  // theta_y > 0 turns the strip toward -z
-  p.loads.push_back(f);
-  Solver s(p, PETSC_COMM_WORLD);
+  const double L = 10;  // the strip's length in end_moment_rollup (benchmarks.h)
+  Solver s(end_moment_rollup(), PETSC_COMM_WORLD);
   s.set_load_factor(0.5);
   s.solve_static(10);
   const Vec3 xh = 0.0 * Vec3::Zero() + s.positions()[s.node_set("tip")[0]];

@@ -40,14 +40,8 @@ static void compare(const Problem &p, const char *name) {
 TEST_P(ShellParallel, LinearScordelisLoSameAsSerial) { compare(scordelis_lo(8), "Scordelis-Lo 8x8 linear"); }
 
 TEST_P(ShellParallel, NonlinearCantileverSameAsSerial) {
-  Problem p = cantilever(10, 1, 0.1, 1.2e6, 0.0, 16, 2);
-  p.analysis.nonlinear = true;
+  Problem p = sze_cantilever(2, 2.0);
   p.analysis.steps = 4;
-  NodalLoad f;
-  f.set = "tip";
-  f.total = true;
-  f.value(UZ) = 2.0;
-  p.loads.push_back(f);
   compare(p, "Sze cantilever 16x2 nonlinear (P = 2)");
 }
 
