@@ -49,9 +49,9 @@ GridPlate base_plate() {
   return g;
 }
 
-std::string setup_script(const std::string &partner, int every, double dt, const std::string &extra = "") {
-  char buf[4096];
-  std::snprintf(buf, sizeof buf, R"(units si
+// The start of every input here: a 20 x 20 mm box over the base plate, atom types 1 (grains) and 2 (the wall), cut
+// along x between the ranks.
+const char *const kBoxScript = R"(units si
 atom_style granular
 atom_modify map array
 boundary f f f
@@ -62,21 +62,41 @@ region box block 0 0.02 0 0.02 -0.005 0.02 units box
 create_box 2 box
 neighbor 0.0005 bin
 neigh_modify delay 0
-fix kn all property/global kn peratomtypepair 2 %g %g %g %g
+)";
+
+// The end of every input here, after the contact model: the coupling fix with the in-process partner registered as
+// `partner` (extra: its further keywords), the base plate's mesh and its wall of contact model `wall_model`.
+std::string coupling_script(double dt, const std::string &partner, int every, const std::string &extra,
+                            const char *wall_model) {
+  char buf[1024];
+  std::snprintf(buf, sizeof buf, R"(timestep %g
+fix cpl all shell/couple partner inprocess %s every %d stl_prefix shell_couple_test_ %s
+fix base all mesh/surface/stress file shell_couple_test_base.stl type 2 reference_point 0 0 0
+fix wall all wall/gran model %s tangential history mesh n_meshes 1 meshes base
+)",
+                dt, partner.c_str(), every, extra.c_str(), wall_model);
+  return buf;
+}
+
+// The input of the hooke/stiffness tests (kn = kt = kKn).
+std::string setup_script(const std::string &partner, int every, double dt, const std::string &extra = "") {
+  char buf[1024];
+  std::snprintf(buf, sizeof buf, R"(fix kn all property/global kn peratomtypepair 2 %g %g %g %g
 fix kt all property/global kt peratomtypepair 2 %g %g %g %g
 fix gn all property/global gamman peratomtypepair 2 400 400 400 400
 fix gt all property/global gammat peratomtypepair 2 400 400 400 400
 fix mu all property/global coefficientFriction peratomtypepair 2 0.5 0.5 0.5 0.5
 pair_style gran model hooke/stiffness tangential history
 pair_coeff * *
-timestep %g
-fix cpl all shell/couple partner inprocess %s every %d stl_prefix shell_couple_test_ %s
-fix base all mesh/surface/stress file shell_couple_test_base.stl type 2 reference_point 0 0 0
-fix wall all wall/gran model hooke/stiffness tangential history mesh n_meshes 1 meshes base
 )",
-                kKn, kKn, kKn, kKn, kKn, kKn, kKn, kKn, dt, partner.c_str(), every, extra.c_str());
-  return buf;
+                kKn, kKn, kKn, kKn, kKn, kKn, kKn, kKn);
+  return kBoxScript + std::string(buf) + coupling_script(dt, partner, every, extra, "hooke/stiffness");
 }
+
+// Six points over the interiors of distinct triangles of the base plate (cells are 4 mm; plate from 2 to 18 mm),
+// on both ranks: where the grains of the nodal force tests sit.
+const double kOverSixTriangles[6][2] = {{0.0031, 0.0047}, {0.0072, 0.0039}, {0.0093, 0.0135},
+                                        {0.0137, 0.0052}, {0.0166, 0.0121}, {0.0113, 0.0171}};
 
 LAMMPS_NS::FixShellCouple *coupling_fix(LammpsSession &s) {
   LAMMPS_NS::Modify *m = s.lmp()->modify;
@@ -115,9 +135,7 @@ TEST(FixShellCouple, NodalForcesAreTheTriangleSumsSharedBarycentrically) {
   LammpsSession s(MPI_COMM_WORLD, /*verbose=*/true);  // LIGGGHTS 3.8 reads STL files with screen output on
   // Interface stiffness: fixed 7 N/m normal, 3 N/m tangential per overlapping contact.
   s.commands(setup_script("rigid", 10, 1e-5, "interface_stiffness contact 7 3"));
-  // Particles over the interiors of distinct triangles (cells are 4 mm; plate from 2 to 18 mm), on both ranks.
-  const double xy[6][2] = {{0.0031, 0.0047}, {0.0072, 0.0039}, {0.0093, 0.0135}, {0.0137, 0.0052}, {0.0166, 0.0121}, {0.0113, 0.0171}};
-  for (auto &p : xy) {
+  for (auto &p : kOverSixTriangles) {
     char line[200];
     std::snprintf(line, sizeof line, "create_atoms 1 single %.6g %.6g %.6g units box", p[0], p[1], kRadius * 0.99);
     s.command(line);
@@ -233,32 +251,16 @@ TEST(FixShellCouple, ModelInterfaceStiffnessIsTheContactModelsOwn) {
   MockPartner partner({base_plate()}, opt);
   Registered reg("rigid_model", &partner);
   LammpsSession s(MPI_COMM_WORLD, /*verbose=*/true);
-  char buf[4096];
-  std::snprintf(buf, sizeof buf, R"(units si
-atom_style granular
-atom_modify map array
-boundary f f f
-newton off
-communicate single vel yes
-processors * 1 1
-region box block 0 0.02 0 0.02 -0.005 0.02 units box
-create_box 2 box
-neighbor 0.0005 bin
-neigh_modify delay 0
-fix m_emod all property/global effectiveModulus peratomtypepair 2 %g %g %g %g
+  char buf[1024];
+  std::snprintf(buf, sizeof buf, R"(fix m_emod all property/global effectiveModulus peratomtypepair 2 %g %g %g %g
 fix m_kratio all property/global normalToShearStiffnessRatio peratomtypepair 2 %g %g %g %g
 fix m_fric all property/global coefficientFriction peratomtypepair 2 0.5 0.5 0.5 0.5
 pair_style gran model rrlinear tangential history
 pair_coeff * *
-timestep 1e-5
-fix cpl all shell/couple partner inprocess rigid_model every 10 stl_prefix shell_couple_test_ interface_stiffness model
-fix base all mesh/surface/stress file shell_couple_test_base.stl type 2 reference_point 0 0 0
-fix wall all wall/gran model rrlinear tangential history mesh n_meshes 1 meshes base
 )",
                 kEmod, kEmod, kEmod, kEmod, kRatioGrains, kRatioWall, kRatioWall, kRatioGrains);
-  s.commands(buf);
-  const double xy[6][2] = {{0.0031, 0.0047}, {0.0072, 0.0039}, {0.0093, 0.0135}, {0.0137, 0.0052}, {0.0166, 0.0121}, {0.0113, 0.0171}};
-  for (auto &p : xy) {
+  s.commands(kBoxScript + std::string(buf) + coupling_script(1e-5, "rigid_model", 10, "interface_stiffness model", "rrlinear"));
+  for (auto &p : kOverSixTriangles) {
     char line[200];
     std::snprintf(line, sizeof line, "create_atoms 1 single %.6g %.6g %.17g units box", p[0], p[1], kRadius - kOverlap);
     s.command(line);

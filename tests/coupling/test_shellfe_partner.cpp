@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "atom.h"
 #include "fix_mesh_surface.h"
@@ -51,6 +52,34 @@ shellfe::Problem thin_plate() {
   return p;
 }
 
+// The start of both inputs: a box (region block `box`, in m) with atom types 1 (grains) and 2 (the plate's wall),
+// hooke/stiffness contacts of stiffness k [N/m] normal and tangential, damping gamma [kg/s] normal and tangential,
+// friction 0.5, and the DEM step dt [s].
+std::string hooke_box_script(const char *box, double k, double gamma, double dt) {
+  char buf[2048];
+  std::snprintf(buf, sizeof buf, R"(units si
+atom_style granular
+atom_modify map array
+boundary f f f
+newton off
+communicate single vel yes
+region box block %s units box
+create_box 2 box
+neighbor 0.0005 bin
+neigh_modify delay 0
+fix kn all property/global kn peratomtypepair 2 %g %g %g %g
+fix kt all property/global kt peratomtypepair 2 %g %g %g %g
+fix gn all property/global gamman peratomtypepair 2 %g %g %g %g
+fix gt all property/global gammat peratomtypepair 2 %g %g %g %g
+fix mu all property/global coefficientFriction peratomtypepair 2 0.5 0.5 0.5 0.5
+pair_style gran model hooke/stiffness tangential history
+pair_coeff * *
+timestep %.17g
+)",
+                box, k, k, k, k, k, k, k, k, gamma, gamma, gamma, gamma, gamma, gamma, gamma, gamma, dt);
+  return buf;
+}
+
 struct GrainsOnPlate {
   std::vector<double> fz;       // sent vertical force after each chunk [N]
   std::vector<double> w_centre;  // plate centre deflection after each chunk [m]
@@ -67,24 +96,7 @@ GrainsOnPlate grains_on_thin_plate(int every, const std::string &stiffness, int 
   {
     LammpsSession s(MPI_COMM_WORLD, /*verbose=*/true);
     char buf[512];
-    s.commands(R"(units si
-atom_style granular
-atom_modify map array
-boundary f f f
-newton off
-communicate single vel yes
-region box block -0.001 0.021 -0.001 0.021 -0.005 0.02 units box
-create_box 2 box
-neighbor 0.0005 bin
-neigh_modify delay 0
-fix kn all property/global kn peratomtypepair 2 1e4 1e4 1e4 1e4
-fix kt all property/global kt peratomtypepair 2 1e4 1e4 1e4 1e4
-fix gn all property/global gamman peratomtypepair 2 2000 2000 2000 2000
-fix gt all property/global gammat peratomtypepair 2 2000 2000 2000 2000
-fix mu all property/global coefficientFriction peratomtypepair 2 0.5 0.5 0.5 0.5
-pair_style gran model hooke/stiffness tangential history
-pair_coeff * *
-timestep 2e-6)");
+    s.commands(hooke_box_script("-0.001 0.021 -0.001 0.021 -0.005 0.02", 1e4, 2000, 2e-6));
     std::snprintf(buf, sizeof buf,
                   "fix cpl all shell/couple partner inprocess thin every %d interface_stiffness %s stl_prefix thin_", every,
                   stiffness.c_str());
@@ -167,24 +179,7 @@ TEST(ShellfePartner, PlateWithoutSandReproducesShellfeAlone) {
   {
     LammpsSession s(MPI_COMM_WORLD, /*verbose=*/true);
     char buf[256];
-    s.commands(R"(units si
-atom_style granular
-atom_modify map array
-boundary f f f
-newton off
-communicate single vel yes
-region box block -0.01 0.07 -0.01 0.07 -0.01 0.17 units box
-create_box 2 box
-neighbor 0.0005 bin
-neigh_modify delay 0
-fix kn all property/global kn peratomtypepair 2 100 100 100 100
-fix kt all property/global kt peratomtypepair 2 100 100 100 100
-fix gn all property/global gamman peratomtypepair 2 1 1 1 1
-fix gt all property/global gammat peratomtypepair 2 1 1 1 1
-fix mu all property/global coefficientFriction peratomtypepair 2 0.5 0.5 0.5 0.5
-pair_style gran model hooke/stiffness tangential history
-pair_coeff * *
-timestep 1e-6)");
+    s.commands(hooke_box_script("-0.01 0.07 -0.01 0.07 -0.01 0.17", 100, 1, dt));
     std::snprintf(buf, sizeof buf, "fix cpl all shell/couple partner inprocess shellfe every %d stl_prefix shellfe_test_", every);
     s.command(buf);
     s.commands(R"(fix pile all mesh/surface/stress file shellfe_test_pile.stl type 2
