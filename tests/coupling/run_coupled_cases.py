@@ -25,29 +25,14 @@ import shlex
 
 import pytest
 
-from dspile_checks import LMP, MPIEXEC, need, option, run as run_guarded
+from dspile_checks import (LMP, MPIEXEC, SMALL_CONTACT_MODEL, SMALL_INPUT_HEAD, need, option, run as run_guarded,
+                          thermo_lines)
 PLATE = '--plate base 0.002 0.002 -0.0005 0.016 0 0 0 0.016 0 4 4 0.001 1'
 GUARD = 120.0  # [s] a run that does not end by then hangs
 
-INPUT = """units si
-atom_style granular
-atom_modify map array
-boundary f f f
-newton off
-communicate single vel yes
-processors * 1 1
-region box block 0 0.02 0 0.02 -0.005 0.02 units box
+INPUT = SMALL_INPUT_HEAD + """region box block 0 0.02 0 0.02 -0.005 0.02 units box
 create_box 2 box
-neighbor 0.0005 bin
-neigh_modify delay 0
-fix kn all property/global kn peratomtypepair 2 100 100 100 100
-fix kt all property/global kt peratomtypepair 2 100 100 100 100
-fix gn all property/global gamman peratomtypepair 2 2000 2000 2000 2000
-fix gt all property/global gammat peratomtypepair 2 400 400 400 400
-fix mu all property/global coefficientFriction peratomtypepair 2 0.5 0.5 0.5 0.5
-pair_style gran model hooke/stiffness tangential history
-pair_coeff * *
-timestep 2e-5
+""" + SMALL_CONTACT_MODEL + """timestep 2e-5
 fix cpl all shell/couple {partner} every 10 timeout {timeout} {extra}
 fix base all mesh/surface/stress file {stl} type 2
 fix wall all wall/gran model hooke/stiffness tangential history mesh n_meshes 1 meshes base
@@ -78,19 +63,6 @@ def write_input(d, name, partner, extra='', timeout=30, steps=2500, stl='base.st
 
 def run(cmd, cwd, env=None):
     return run_guarded(cmd, cwd, GUARD, env)
-
-
-def thermo_lines(text):
-    out, on = [], False
-    for line in text.splitlines():
-        if line.strip().startswith('Step '):
-            on = True
-            continue
-        if line.startswith('Loop time'):
-            on = False
-        if on and line.split() and line.split()[0].isdigit():
-            out.append(line.strip())
-    return out
 
 
 def spawn_cmd(d, inp, np=2):

@@ -34,21 +34,15 @@ import os
 
 import pytest
 
-from dspile_checks import LMP, SHELLFE, MPIEXEC, need, option, run as run_guarded
+from dspile_checks import (LMP, MPIEXEC, SHELLFE, SMALL_CONTACT_MODEL, SMALL_INPUT_HEAD, need, option,
+                          run as run_guarded, thermo_lines)
 GUARD = 180.0
 N = 3000
 NP = 2
 RATIO = 10.0
 WEIGHT = 324 * 2500 * 4 / 3 * math.pi * 0.0009 ** 3 * 9.81
 
-HEAD = """units si
-atom_style granular
-atom_modify map array
-boundary f f f
-newton off
-communicate single vel yes
-processors * 1 1
-"""
+HEAD = SMALL_INPUT_HEAD
 CREATE = """region box block -0.001 0.021 -0.001 0.021 -0.005 0.03 units box
 create_box 2 box
 lattice sc 0.002 origin 0.25 0.25 0.5
@@ -57,16 +51,7 @@ create_atoms 1 region grains
 set atom * diameter 0.0018 density 2500
 displace_atoms all random 0.0001 0.0001 0.0001 15485863 units box
 """
-TAIL = """neighbor 0.0005 bin
-neigh_modify delay 0
-fix kn all property/global kn peratomtypepair 2 100 100 100 100
-fix kt all property/global kt peratomtypepair 2 100 100 100 100
-fix gn all property/global gamman peratomtypepair 2 2000 2000 2000 2000
-fix gt all property/global gammat peratomtypepair 2 400 400 400 400
-fix mu all property/global coefficientFriction peratomtypepair 2 0.5 0.5 0.5 0.5
-pair_style gran model hooke/stiffness tangential history
-pair_coeff * *
-timestep 2e-5
+TAIL = SMALL_CONTACT_MODEL + """timestep 2e-5
 {couple}
 fix base all mesh/surface/stress file {stl} type 2
 fix wall all wall/gran model hooke/stiffness tangential history mesh n_meshes 1 meshes base
@@ -130,16 +115,7 @@ def run(cmd, cwd):
 
 
 def thermo_rows(text):
-    rows, on = [], False
-    for line in text.splitlines():
-        if line.strip().startswith('Step '):
-            on = True
-            continue
-        if line.startswith('Loop time'):
-            on = False
-        if on and line.split() and line.split()[0].isdigit():
-            rows.append(line.split())
-    return rows
+    return [line.split() for line in thermo_lines(text)]
 
 
 def lmp_run(w, name, partner, body, tag, mock):

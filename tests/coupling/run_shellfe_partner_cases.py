@@ -32,7 +32,8 @@ import os
 
 import pytest
 
-from dspile_checks import LMP, SHELLFE, MPIEXEC, need, run as run_guarded, vtk_array
+from dspile_checks import (LMP, MPIEXEC, SHELLFE, SMALL_CONTACT_MODEL, need, run as run_guarded, thermo_lines,
+                          vtk_array)
 
 GUARD = 120.0  # [s]
 
@@ -63,16 +64,7 @@ newton off
 communicate single vel yes
 region box block -0.01 0.01 0 0.02 -0.005 0.05 units box
 create_box 2 box
-neighbor 0.0005 bin
-neigh_modify delay 0
-fix kn all property/global kn peratomtypepair 2 100 100 100 100
-fix kt all property/global kt peratomtypepair 2 100 100 100 100
-fix gn all property/global gamman peratomtypepair 2 2000 2000 2000 2000
-fix gt all property/global gammat peratomtypepair 2 400 400 400 400
-fix mu all property/global coefficientFriction peratomtypepair 2 0.5 0.5 0.5 0.5
-pair_style gran model hooke/stiffness tangential history
-pair_coeff * *
-timestep {dt}
+""" + SMALL_CONTACT_MODEL + """timestep {dt}
 fix cpl all shell/couple {partner} every {every} timeout 60 interface_stiffness secant 1
 fix A all mesh/surface/stress file A.stl type 2
 fix wall all wall/gran model hooke/stiffness tangential history mesh n_meshes 1 meshes A
@@ -88,17 +80,8 @@ def run(cmd, cwd):
     return run_guarded(cmd, cwd, GUARD)
 
 
-def thermo_lines(text):
-    out, on = [], False
-    for line in text.splitlines():
-        if line.strip().startswith('Step '):
-            on = True
-            continue
-        if line.startswith('Loop time'):
-            on = False
-        if on and line.split() and line.split()[0].isdigit():
-            out.append([float(x) for x in line.split()])
-    return out
+def thermo_values(text):
+    return [[float(x) for x in line.split()] for line in thermo_lines(text)]
 
 
 def reactions_csv(path):
@@ -182,7 +165,7 @@ def case(request, coupled, standalone):
     name = request.param
     w, rc, out = coupled(name)
     assert rc == 0, f'{name}: run did not end cleanly (exit {rc}):\n' + out[-2000:]
-    return name, w, thermo_lines(out)
+    return name, w, thermo_values(out)
 
 
 def test_standalone_head_moved_as_prescribed(standalone):
@@ -244,7 +227,7 @@ def test_thermo_identical_to_first_run(name, coupled):
     runs = {n: coupled(n) for n in (FIRST, name)}
     for n, (_, rc, out) in runs.items():
         assert rc == 0, f'{n}: run did not end cleanly (exit {rc}):\n' + out[-2000:]
-    th, th0 = thermo_lines(runs[name][2]), thermo_lines(runs[FIRST][2])
+    th, th0 = thermo_values(runs[name][2]), thermo_values(runs[FIRST][2])
     assert th == th0, f'{name}: thermo differs from {FIRST}:\n{th[-1]}\n{th0[-1]}'
 
 

@@ -11,7 +11,7 @@ import subprocess
 
 import pytest
 
-from dspile_checks import LMP, MPIEXEC, SRC, need, option
+from dspile_checks import LMP, MPIEXEC, SRC, need, option, thermo_lines
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -23,17 +23,9 @@ def run(cmd, cwd):
     return r.stdout
 
 
-def thermo_lines(text):
-    lines, on = [], False
-    for l in text.splitlines():
-        if l.strip().startswith('Step'):
-            on = True
-            continue
-        if l.startswith('Loop time'):
-            on = False
-        if on and l.strip():
-            lines.append(l.split())
-    return lines
+def thermo_table(text):
+    """every line inside the thermo tables, split: rows and anything else the run printed there"""
+    return [l.split() for l in thermo_lines(text, rows_only=False)]
 
 
 @pytest.fixture(scope='module')
@@ -42,8 +34,8 @@ def stock_and_lmp(request, tmp_path_factory):
     stock = option(request.config, 'stock', 'the stock LIGGGHTS executable (/usr/bin/liggghts)')
     d = tmp_path_factory.mktemp('stock_vs_lmp')
     inp = os.path.join(HERE, 'in.stock_pour')
-    a = thermo_lines(run([stock, '-in', inp, '-log', 'none'], str(d / 'stock')))
-    b = thermo_lines(run([need(LMP, 'DSPILE_LMP'), '-in', inp, '-log', 'none'], str(d / 'lmp')))
+    a = thermo_table(run([stock, '-in', inp, '-log', 'none'], str(d / 'stock')))
+    b = thermo_table(run([need(LMP, 'DSPILE_LMP'), '-in', inp, '-log', 'none'], str(d / 'lmp')))
     return d, a, b
 
 

@@ -8,6 +8,7 @@ DSPILE_LMP, DSPILE_SHELLFE, DSPILE_SOURCE_DIR, DSPILE_DATA_DIR, DSPILE_MPIEXEC.
   is a parametrized test; runs that several checks read are module-scoped fixtures.
 - `run` runs a command with a guard time, so that a hanging run fails the test instead of stalling CTest;
   `run_lmp` runs an input of inputs/ through lmp.
+- `thermo_lines` reads the thermo tables of a LIGGGHTS screen output or log.
 - `read_csv` reads a CSV output (csv.DictReader; '#' comment lines skipped) as rows of floats.
 - `vtk_array` / `read_vtk` read .vtu/.vtp outputs with VTK's own reader (python3-vtk9).
 
@@ -140,6 +141,49 @@ def run_lmp(script, out, ranks=1, **variables):
         print(r.stdout[-3000:], r.stderr[-3000:])
         raise RuntimeError(f'{script} failed (exit {r.returncode}): {" ".join(cmd)}')
     return r.stdout
+
+
+# The start of the small coupled test inputs (run_coupled_cases, run_restart_cases in tests/coupling): SI units,
+# granular atoms, fixed boundaries, and the domain cut along x only between the DEM ranks.
+SMALL_INPUT_HEAD = """units si
+atom_style granular
+atom_modify map array
+boundary f f f
+newton off
+communicate single vel yes
+processors * 1 1
+"""
+
+# The contact model of the small coupled test inputs (run_coupled_cases, run_restart_cases,
+# run_shellfe_partner_cases in tests/coupling): Hookean springs kn = kt = 100 N/m, damping 2000 / 400 kg/s,
+# friction 0.5, between the two atom types (1 grains, 2 walls); soft, so that a few thousand steps of 2e-5 s settle
+# the grains.
+SMALL_CONTACT_MODEL = """neighbor 0.0005 bin
+neigh_modify delay 0
+fix kn all property/global kn peratomtypepair 2 100 100 100 100
+fix kt all property/global kt peratomtypepair 2 100 100 100 100
+fix gn all property/global gamman peratomtypepair 2 2000 2000 2000 2000
+fix gt all property/global gammat peratomtypepair 2 400 400 400 400
+fix mu all property/global coefficientFriction peratomtypepair 2 0.5 0.5 0.5 0.5
+pair_style gran model hooke/stiffness tangential history
+pair_coeff * *
+"""
+
+
+def thermo_lines(text, rows_only=True):
+    """The lines of the thermo tables in a LIGGGHTS screen output or log (after each 'Step ...' header, up to its
+    'Loop time' line), stripped: the rows (first field a step number); with rows_only False every non-empty line
+    printed inside a table (a warning too), for comparing two outputs line by line."""
+    lines, on = [], False
+    for line in text.splitlines():
+        if line.strip().startswith('Step '):
+            on = True
+            continue
+        if line.startswith('Loop time'):
+            on = False
+        if on and line.split() and (not rows_only or line.split()[0].isdigit()):
+            lines.append(line.strip())
+    return lines
 
 
 def read_csv(path, fieldnames=None):
