@@ -6,16 +6,10 @@
 #include <sstream>
 
 #include "closure_error.h"
+#include "trim.h"
 
 namespace closure {
 namespace {
-
-std::string trim(const std::string& s) {
-  size_t a = s.find_first_not_of(" \t\r\n");
-  if (a == std::string::npos) return "";
-  size_t b = s.find_last_not_of(" \t\r\n");
-  return s.substr(a, b - a + 1);
-}
 
 std::vector<std::string> split_cells(const std::string& line) {
   std::vector<std::string> cells;

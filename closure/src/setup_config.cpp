@@ -10,16 +10,10 @@
 
 #include "closure_error.h"
 #include "substitute.h"
+#include "trim.h"
 
 namespace closure {
 namespace {
-
-std::string trim(const std::string& s) {
-  size_t a = s.find_first_not_of(" \t\r\n");
-  if (a == std::string::npos) return "";
-  size_t b = s.find_last_not_of(" \t\r\n");
-  return s.substr(a, b - a + 1);
-}
 
 std::string where(const ConfigFile& c, int line) { return c.file + ":" + std::to_string(line); }
 
