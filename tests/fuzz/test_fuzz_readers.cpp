@@ -91,6 +91,17 @@ void expect_no_failures(const fuzz::Summary &s) {
 
 void write(const std::string &path, const std::string &text) { std::ofstream(path, std::ios::binary) << text; }
 
+// One case of a reader: check() runs it and looks at what it accepted; the reader's own error type E is a
+// rejection, with its message (any other exception fails the case in fuzz::run).
+template <class E, class Check>
+fuzz::Outcome judged(Check check) {
+  try {
+    return check();
+  } catch (const E &e) {
+    return fuzz::rejected(e.what());
+  }
+}
+
 // The exact type: std::runtime_error has standard subclasses (std::regex_error, std::range_error, ...) that are
 // not a reader's own judgement.
 template <class E>
@@ -106,7 +117,7 @@ TEST(FuzzReaders, ShellfeInput) {
   for (const char *t : {"tests/shellfe/bad_input.table", "tests/shellfe/bad_input_parallel.table"})
     for (const auto &b : table_bodies(kSrc + "/" + t)) seeds.push_back(b);
   auto s = fuzz::run("shellfe_input", seeds, 1500, [](const std::string &text) {
-    try {
+    return judged<shellfe::Error>([&] {
       const shellfe::Problem p = shellfe::parse_input(text, "fuzz.in");
       for (const auto &x : p.mesh.nodes)
         if (!x.allFinite()) return fuzz::inconsistent("a node coordinate is not finite");
@@ -117,9 +128,7 @@ TEST(FuzzReaders, ShellfeInput) {
         for (int e : kv.second)
           if (e < 0 || e >= (int)p.mesh.quads.size()) return fuzz::inconsistent("element set " + kv.first + " out of range");
       return fuzz::accepted();
-    } catch (const shellfe::Error &e) {
-      return fuzz::rejected(e.what());
-    }
+    });
   });
   expect_no_failures(s);
 }
@@ -139,16 +148,14 @@ TEST(FuzzReaders, ShellfeQuadMesh) {
   const std::string path = "fuzz_quad.mesh";
   auto s = fuzz::run("shellfe_quad_mesh", {m.str()}, 800, [&](const std::string &text) {
     write(path, text);
-    try {
+    return judged<shellfe::Error>([&] {
       shellfe::Mesh mesh;
       shellfe::read_quad_mesh(mesh, path);
       for (const auto &q : mesh.quads)
         for (int n : q)
           if (n < 0 || n >= (int)mesh.nodes.size()) return fuzz::inconsistent("a quad node out of range");
       return fuzz::accepted();
-    } catch (const shellfe::Error &e) {
-      return fuzz::rejected(e.what());
-    }
+    });
   });
   expect_no_failures(s);
 }
@@ -161,7 +168,7 @@ TEST(FuzzReaders, ClosureSetup) {
   const std::string path = kSrc + "/tests/closure/.fuzz_setup_" + std::to_string(getpid()) + ".cfg";
   auto s = fuzz::run("closure_setup", seeds, 800, [&](const std::string &text) {
     write(path, text);
-    try {
+    return judged<closure::ClosureError>([&] {
       const closure::Setup st = closure::load_setup(path, {});
       for (const auto &ch : st.channels)
         if (!(ch.sigma < 0 ? !ch.sigma_label.empty() : std::isfinite(ch.sigma)))
@@ -174,9 +181,7 @@ TEST(FuzzReaders, ClosureSetup) {
           !std::isfinite(st.search.noise_z) || !std::isfinite(st.abscissa_sigma))
         return fuzz::inconsistent("[search] or abscissa_sigma out of range");
       return fuzz::accepted();
-    } catch (const closure::ClosureError &e) {
-      return fuzz::rejected(e.what());
-    }
+    });
   });
   fs::remove(path);
   expect_no_failures(s);
@@ -194,7 +199,7 @@ TEST(FuzzReaders, ClosureData) {
     const std::string path = "fuzz_data.csv";
     auto s = fuzz::run(name, {fuzz::read_file(kSrc + "/" + pr.data)}, 1200, [&](const std::string &text) {
       write(path, text);
-      try {
+      return judged<closure::ClosureError>([&] {
         const closure::MeasuredData d = closure::load_measured(setup, path);
         for (const auto &r : d.table.rows)
           if (r.size() != d.table.columns.size()) return fuzz::inconsistent("a row with the wrong number of cells");
@@ -205,9 +210,7 @@ TEST(FuzzReaders, ClosureData) {
         }
         closure::sim_curve(d.table, d.table.columns.front(), d.table.columns.back());
         return fuzz::accepted();
-      } catch (const closure::ClosureError &e) {
-        return fuzz::rejected(e.what());
-      }
+      });
     });
     expect_no_failures(s);
   }
