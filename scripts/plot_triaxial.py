@@ -40,6 +40,31 @@ def summary(eps, sr):
             'residual_sr': sr_res, 'residual_phi_deg': friction_angle(sr_res), 'max_eps_pct': emax}
 
 
+def plot_measured(a1, a2, path):
+    """The measured test (columns eps_a_pct, sr, eps_v_pct; empty cells skipped), if `path` is given and exists,
+    with its reading uncertainty as error bars: stress ratio on a1, volumetric strain on a2."""
+    if not (path and os.path.exists(path)):
+        return
+    meas = read_csv(path)
+    me, msr, mev = col(meas, 'eps_a_pct'), col(meas, 'sr'), col(meas, 'eps_v_pct')
+    pts = [(e, r) for e, r in zip(me, msr) if not math.isnan(r)]
+    a1.errorbar([p[0] for p in pts], [p[1] for p in pts], yerr=0.05, xerr=0.1, fmt='ko', ms=3,
+                label='Toyoura, Fukushima & Tatsuoka 1984 (49 kPa)')
+    pts = [(e, v) for e, v in zip(me, mev) if not math.isnan(v)]
+    a2.errorbar([p[0] for p in pts], [p[1] for p in pts], yerr=0.15, xerr=0.1, fmt='ko', ms=3,
+                label='Toyoura, Fukushima & Tatsuoka 1984 (49 kPa)')
+
+
+def finish_axes(fig, a1, a2):
+    """The grids and the strain axes' labels of the figure (dilation upwards), then its layout."""
+    a1.grid(alpha=0.3)
+    a2.set_xlabel('axial strain  [%]')
+    a2.set_ylabel('volumetric strain [%]  (dilation < 0)')
+    a2.invert_yaxis()
+    a2.grid(alpha=0.3)
+    fig.tight_layout()
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument('out_dir')
@@ -52,26 +77,13 @@ def main():
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(6.5, 7.5), sharex=True)
     a1.plot(eps, sr, 'b-', label='dspile DEM (rrlinear)')
     a2.plot(eps, ev, 'b-', label='dspile DEM (rrlinear)')
-    if a.measured and os.path.exists(a.measured):
-        meas = read_csv(a.measured)
-        me, msr, mev = col(meas, 'eps_a_pct'), col(meas, 'sr'), col(meas, 'eps_v_pct')
-        pts = [(e, r) for e, r in zip(me, msr) if not math.isnan(r)]
-        a1.errorbar([p[0] for p in pts], [p[1] for p in pts], yerr=0.05, xerr=0.1, fmt='ko', ms=3,
-                    label='Toyoura, Fukushima & Tatsuoka 1984 (49 kPa)')
-        pts = [(e, v) for e, v in zip(me, mev) if not math.isnan(v)]
-        a2.errorbar([p[0] for p in pts], [p[1] for p in pts], yerr=0.15, xerr=0.1, fmt='ko', ms=3,
-                    label='Toyoura, Fukushima & Tatsuoka 1984 (49 kPa)')
+    plot_measured(a1, a2, a.measured)
     a1.axhline(s['peak_sr'], color='b', ls=':', lw=0.8)
     a1.set_ylabel('stress ratio  $\\sigma_1/\\sigma_3$')
     a1.set_title(f"peak {s['peak_phi_deg']:.1f}$^\\circ$ at {s['peak_eps_pct']:.1f} %, "
                  f"large-strain {s['residual_phi_deg']:.1f}$^\\circ$ (paper: 42$^\\circ$ / 27$^\\circ$)", fontsize=10)
     a1.legend(fontsize=8)
-    a1.grid(alpha=0.3)
-    a2.set_xlabel('axial strain  [%]')
-    a2.set_ylabel('volumetric strain [%]  (dilation < 0)')
-    a2.invert_yaxis()
-    a2.grid(alpha=0.3)
-    fig.tight_layout()
+    finish_axes(fig, a1, a2)
     fig.savefig(os.path.join(out, 'triaxial.png'), dpi=130)
     with open(os.path.join(out, 'triaxial_summary.txt'), 'w') as f:
         for k, v in s.items():

@@ -15,7 +15,7 @@ import matplotlib
 matplotlib.use('Agg')
 import matplotlib.pyplot as plt  # noqa: E402
 
-from plot_triaxial import col, friction_angle, read_csv, summary  # noqa: E402
+from plot_triaxial import col, finish_axes, friction_angle, plot_measured, read_csv, summary  # noqa: E402
 
 PAPER_PEAK_DEG, PAPER_RESIDUAL_DEG = 42.0, 27.0  # source paper, section 3.2 (PFC 6, Table 1 parameters)
 
@@ -99,15 +99,7 @@ def main():
         m, lo, hi = mean_band(curves)
         ax.fill_between(grid, lo, hi, color='b', alpha=0.15, lw=0)
         ax.plot(grid, m, 'b-', label=f'{args.label}: mean of {len(curves)} packings, band 2 sigma')
-    if args.measured and os.path.exists(args.measured):
-        meas = read_csv(args.measured)
-        me, msr, mev = col(meas, 'eps_a_pct'), col(meas, 'sr'), col(meas, 'eps_v_pct')
-        pts = [(e, r) for e, r in zip(me, msr) if not math.isnan(r)]
-        a1.errorbar([p[0] for p in pts], [p[1] for p in pts], yerr=0.05, xerr=0.1, fmt='ko', ms=3,
-                    label='Toyoura, Fukushima & Tatsuoka 1984 (49 kPa)')
-        pts = [(e, v) for e, v in zip(me, mev) if not math.isnan(v)]
-        a2.errorbar([p[0] for p in pts], [p[1] for p in pts], yerr=0.15, xerr=0.1, fmt='ko', ms=3,
-                    label='Toyoura, Fukushima & Tatsuoka 1984 (49 kPa)')
+    plot_measured(a1, a2, args.measured)
     for phi, ls, name in ((PAPER_PEAK_DEG, '--', 'paper peak'), (PAPER_RESIDUAL_DEG, ':', 'paper residual')):
         r = (1 + math.sin(math.radians(phi))) / (1 - math.sin(math.radians(phi)))
         a1.axhline(r, color='r', ls=ls, lw=0.9, label=f'{name} {phi:.0f} deg (PFC 6)')
@@ -116,12 +108,7 @@ def main():
                                               f'large-strain {rm:.1f}$^\\circ$')
     a1.set_title(title, fontsize=10)
     a1.legend(fontsize=7)
-    a1.grid(alpha=0.3)
-    a2.set_xlabel('axial strain  [%]')
-    a2.set_ylabel('volumetric strain [%]  (dilation < 0)')
-    a2.invert_yaxis()
-    a2.grid(alpha=0.3)
-    fig.tight_layout()
+    finish_axes(fig, a1, a2)
     fig.savefig(args.out + '.png', dpi=130)
     with open(args.out + '.md', 'w') as f:
         f.write('\n'.join(rows_md) + '\n')
