@@ -7,12 +7,7 @@
 # checkpoint of a stopped run in that folder (doc/checkpoints.md).
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
-source "$top/scripts/env.sh"
-bash "$top/scripts/install-deps.sh"
-bash "$top/scripts/build.sh"
-np=${DSPILE_NP:-2}
-out=${DSPILE_OUT:-$top/out/hload}
-mkdir -p "$out"
+source "$top/scripts/job_start.sh" hload
 # --resume: the loading goes on from the newest complete checkpoint in $out/checkpoint (doc/checkpoints.md); give
 # the same other arguments as the run that was stopped (a different setting is refused, naming it)
 log="$out/log.liggghts"

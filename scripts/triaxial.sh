@@ -3,12 +3,7 @@
 # (inputs/in.triaxial, 4000 particles) and draws its figure (the paper's Figure 5 with the measured curve).
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
-source "$top/scripts/env.sh"
-bash "$top/scripts/install-deps.sh"
-bash "$top/scripts/build.sh"
-np=${DSPILE_NP:-2}
-out=${DSPILE_OUT:-$top/out/triaxial}
-mkdir -p "$out"
+source "$top/scripts/job_start.sh" triaxial
 cd "$top/inputs"
 mpirun -np "$np" "$top/build/lmp" -in in.triaxial -var out "$out" -log "$out/log.liggghts"
 "$DSPILE_PYTHON" "$top/scripts/make_pvd.py" "$out/particles.pvd" "$out/particles_" vtp 2.5e-6
