@@ -43,7 +43,8 @@ import time
 
 import pytest
 
-from dspile_checks import SRC, hload_checkpoint_size, hload_cmd, hload_loads, hload_steps, run, run_hload, run_log
+from dspile_checks import (SRC, hload_checkpoint_size, hload_cmd, hload_loads, hload_steps,
+                          largest_load_difference, run, run_hload, run_log)
 
 GUARD = 600.0
 RESUME_POINT = os.path.join(SRC, 'scripts', 'resume_point.py')
@@ -166,12 +167,12 @@ def d_boundary(size, top, whole, killed, step, after):
                                 str(step - ls0), guard=GUARD)
     assert rc == 0, f'the run split at the checkpoint step did not end cleanly (exit {rc}):\n' + text[-2000:]
     lsp, lw = hload_loads(split), whole[1]
-    return max(abs(lsp.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
+    return largest_load_difference(lsp, lw, after)
 
 
 def test_resumed_no_farther_than_a_run_boundary(whole, resumed, step, after, d_boundary):
     lw = whole[1]
-    d_resume = max(abs(resumed.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
+    d_resume = largest_load_difference(resumed, lw, after)
     print(f'largest load difference after step {step}: resumed - uninterrupted {d_resume:.4g} N; '
           f'split at {step} - uninterrupted {d_boundary:.4g} N (load at the end {lw[max(lw)]:.4g} N)')
     assert d_resume <= d_boundary, \
@@ -186,7 +187,7 @@ def ranks2(size, top, whole, after):
     out, rc, text = run_hload('ranks2', top, n, d_end, *ck, guard=GUARD, np=2)
     assert rc == 0, f'the uninterrupted run on 2 ranks did not end cleanly (exit {rc}):\n' + text[-2000:]
     lr2, lw = hload_loads(out), whole[1]
-    return out, lr2, max(abs(lr2.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
+    return out, lr2, largest_load_difference(lr2, lw, after)
 
 
 @pytest.fixture(scope='module')
@@ -207,7 +208,7 @@ def test_resumed_on_2_ranks_same_steps(whole, killed, on2):
 
 def test_resumed_on_2_ranks_within_boundary_and_rank_count(whole, step, after, d_boundary, ranks2, on2):
     lw, d_ranks = whole[1], ranks2[2]
-    d_on2 = max(abs(on2.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
+    d_on2 = largest_load_difference(on2, lw, after)
     print(f'after step {step}: resumed on 2 ranks - uninterrupted {d_on2:.4g} N; 2 ranks - 1 rank, '
           f'uninterrupted: {d_ranks:.4g} N; run boundary {d_boundary:.4g} N')
     assert d_on2 <= d_boundary + d_ranks, \
@@ -231,7 +232,7 @@ def test_resumed_on_1_rank_from_a_2_rank_checkpoint(size, top, ranks2, d_boundar
         f'the checkpoint of a 2-rank run does not resume on 1 rank (exit {rc}, step {s1}):\n' + text[-2500:]
     l1 = hload_loads(on1)
     after1 = [s for s in lr2 if s > s1]
-    d_on1 = max(abs(l1.get(s, float('inf')) - lr2[s]) for s in after1) if after1 else 0.0
+    d_on1 = largest_load_difference(l1, lr2, after1)
     print(f'after step {s1}: resumed on 1 rank - 2-rank uninterrupted {d_on1:.4g} N')
     assert hload_steps(on1) == hload_steps(out2) and d_on1 <= d_boundary + d_ranks, \
         "resumed on 1 rank: not the 2-rank run's steps, or farther from it than a run boundary and the rank count: " \

@@ -33,7 +33,8 @@ import time
 
 import pytest
 
-from dspile_checks import SRC, hload_checkpoint_size, hload_cmd, hload_loads, hload_steps, run, run_hload
+from dspile_checks import (SRC, hload_checkpoint_size, hload_cmd, hload_loads, hload_steps,
+                          largest_load_difference, run, run_hload)
 
 GUARD = 600.0
 RESUME_POINT = os.path.join(SRC, 'scripts', 'resume_point.py')
@@ -200,8 +201,8 @@ def test_sigterm_resumed_no_farther_than_a_run_boundary(term_resumed, term, size
     assert rc == 0, f'the run split at the stop step did not end cleanly (exit {rc}):\n' + text[-2000:]
     lsp = hload_loads(split)
     after = [s for s in lw if s > step]
-    d_resume = max(abs(lk.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
-    d_boundary = max(abs(lsp.get(s, float('inf')) - lw[s]) for s in after) if after else 0.0
+    d_resume = largest_load_difference(lk, lw, after)
+    d_boundary = largest_load_difference(lsp, lw, after)
     print(f'     largest load difference after step {step}: resumed - uninterrupted {d_resume:.4g} N; '
           f'split - uninterrupted {d_boundary:.4g} N (load at the end {lw[max(lw)]:.4g} N)')
     assert d_resume <= d_boundary, f'resumed {d_resume} N from the uninterrupted run, a run boundary {d_boundary} N'

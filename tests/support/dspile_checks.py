@@ -266,6 +266,12 @@ def hload_steps(out):
         return [int(l.split(',')[0]) for l in f if l[:1].isdigit()]
 
 
+def largest_load_difference(loads, reference, steps):
+    """max over steps of |loads[s] - reference[s]| [N] (step -> load dicts of hload_loads; a step missing from
+    loads counts as infinitely far), 0 with no steps: how far a resumed or split run strays from the reference"""
+    return max((abs(loads.get(s, float('inf')) - reference[s]) for s in steps), default=0.0)
+
+
 def hload_checkpoint_size(config):
     """N, d_end [m] and the checkpoint -var pair of the checkpoint tests (--particles, --d-end, --ckpt-every)"""
     n = int(option(config, 'particles', 'the particles of the specimen (--particles N)'))
