@@ -203,7 +203,7 @@ def results(request, tmp_path_factory):
     earlier = option(request.config, 'analyse')
     if earlier:
         return analyse(earlier, float(option(request.config, 'gravity') or GRAVITY))
-    n = option(request.config, 'particles') or '1500'
+    n = option(request.config, 'particles') or '2000'   # 2000 x36 fill the box at the test's porosity (in.hload refuses 1500)
     psd = option(request.config, 'psd') or 'toyoura_psd_x36'
     out = str(tmp_path_factory.mktemp('hload_specimen'))
     cmd = MPIEXEC + ['-np', '1', need(LMP, 'DSPILE_LMP'), '-in', os.path.join(SRC, 'inputs', 'in.hload'),
