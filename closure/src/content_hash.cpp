@@ -85,11 +85,10 @@ void walk(const std::string& file, std::map<std::string, std::string>& vars, std
     }
     if (word != "include") continue;
     ls >> arg;
-    // a file the run writes into its own output folder and then includes (in.hload's couple.in) is made from
-    // the inputs already hashed: not an input
-    if (arg.rfind("${out}/", 0) == 0) continue;
-    std::string path = substitute_names(arg, vars);
-    if (path.rfind("${out}/", 0) == 0) continue;   // the same, named through a string variable
+    // a file the run writes into its own output folder and then includes (in.hload's couple.in, named directly or
+    // through a string variable) is made from the inputs already hashed: not an input. ${out} is never substituted.
+    const std::string path = substitute_names(arg, vars);
+    if (path.rfind("${out}/", 0) == 0) continue;
     if (path.find('$') != std::string::npos) unresolved.insert(path);
     else walk(path, vars, seen, unresolved, defaults);
   }

@@ -27,8 +27,9 @@ class ContentHash {
 };
 
 // The input file and, recursively, every file it includes ("include PATH" lines, with ${var} and $var replaced
-// from `vars`). Paths that still hold an unknown variable are returned in `unresolved`. Includes of
-// ${out}/... are files the run itself writes (from the hashed inputs) and are skipped. `defaults` (if given) gets
+// from `vars` and from the files' own index and string variables). Paths that still hold an unknown variable are
+// returned in `unresolved`. Includes of ${out}/..., directly or through a string variable, are files the run
+// itself writes (from the hashed inputs) and are skipped; ${out} is the run folder and never takes a default. `defaults` (if given) gets
 // every index variable's default in these files: its first "variable NAME index VALUE" (the value a run without
 // -var NAME takes), with the variables substituted as above.
 std::set<std::string> input_closure(const std::string& input, const std::map<std::string, std::string>& vars,
