@@ -45,6 +45,12 @@ ShellMeshDeformer::~ShellMeshDeformer() {
 
 std::string ShellMeshDeformer::map_elements(const std::vector<double> &P) {
   const int nall = mesh_->sizeLocal() + mesh_->sizeGhost();
+  // Called at every step (motion extrapolate): the element copies of this rank only change when LIGGGHTS
+  // re-distributes the mesh at a neighbour build. If every copy still has the id it had at the last full mapping,
+  // and its first node is where the mapping puts it (the last positions written, plus its periodic shift), the
+  // mapping stands; the full search below costs about 3 % of a coupled run's DEM time.
+  if (static_cast<int>(ids_.size()) == nall && still_mapped(P)) return "";
+  ids_.clear();
   const std::vector<std::int32_t> &tris = faces_.of_plate[plate_];
   map_.assign(3 * nall, -1);
   shift_.assign(3 * nall, 0.0);
@@ -94,7 +100,22 @@ std::string ShellMeshDeformer::map_elements(const std::vector<double> &P) {
       }
     }
   }
+  ids_.resize(nall);
+  for (int i = 0; i < nall; ++i) ids_[i] = mesh_->id(i);
   return "";
+}
+
+bool ShellMeshDeformer::still_mapped(const std::vector<double> &P) const {
+  const int nall = static_cast<int>(ids_.size());
+  for (int i = 0; i < nall; ++i) {
+    if (mesh_->id(i) != ids_[i]) return false;
+    double node[3];
+    mesh_->node(i, 0, node);
+    const int m = map_[3 * i];
+    for (int d = 0; d < 3; ++d)
+      if (node[d] != P[3 * m + d] + shift_[3 * i + d]) return false;  // the exact doubles apply() wrote
+  }
+  return true;
 }
 
 void ShellMeshDeformer::apply(const std::vector<double> &pos, const std::vector<double> &vel) {

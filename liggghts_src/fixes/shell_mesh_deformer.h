@@ -61,6 +61,9 @@ class ShellMeshDeformer {
   ShellMeshMover *mover_ = nullptr;
   std::vector<int> map_;        // 3 FE node indices per local element
   std::vector<double> shift_;   // periodic image shift per local element (3)
+  std::vector<int> ids_;        // element id per local element at the last full mapping (empty: none valid)
+  // The last mapping still holds for these element copies and FE positions (see map_elements).
+  bool still_mapped(const std::vector<double> &fe_positions) const;
 };
 
 }  // namespace LAMMPS_NS

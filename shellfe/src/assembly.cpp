@@ -93,19 +93,22 @@ void Solver::internal(std::vector<double> &f, bool matrix, double c_stiff, doubl
           const PetscScalar v = c_mass * mass_[d];
           PetscCall(MatSetValues(A_, 1, &row, 1, &col, &v, ADD_VALUES));
         }
-      if (!spring_k_.empty())
-        for (int d = 6 * node_begin_; d < 6 * node_end_; ++d) {
-          if (spring_k_[d] == 0 || kind_[d] == 1 || (kind_[d] == 2 && kind_[master_[d]] == 1)) continue;
-          const PetscInt row = kind_[d] == 2 ? master_[d] : d, col = d;
-          const PetscScalar v = c_stiff * spring_k_[d];
-          PetscCall(MatSetValues(A_, 1, &row, 1, &col, &v, ADD_VALUES));
-        }
       for (int d : sprung_dofs_)
         if (d >= 6 * node_begin_ && d < 6 * node_end_) {  // owned rows; free dofs only (setup_constraints)
           const PetscInt row = d;
           const PetscScalar v = c_stiff * support_k_[d];
           PetscCall(MatSetValues(A_, 1, &row, 1, &row, &v, ADD_VALUES));
         }
+      if (spring_refresh_) {  // keep the operator without the interface springs for refresh_springs()
+        PetscCall(MatAssemblyBegin(A_, MAT_FINAL_ASSEMBLY));
+        PetscCall(MatAssemblyEnd(A_, MAT_FINAL_ASSEMBLY));
+        if (!A_struct_) PetscCall(MatDuplicate(A_, MAT_COPY_VALUES, &A_struct_));
+        else PetscCall(MatCopy(A_, A_struct_, SAME_NONZERO_PATTERN));
+        struct_valid_ = true;
+        struct_ck_ = c_stiff;
+        struct_cm_ = c_mass;
+      }
+      PetscCall(add_interface_springs(c_stiff));
       PetscCall(MatAssemblyBegin(A_, MAT_FINAL_ASSEMBLY));
       PetscCall(MatAssemblyEnd(A_, MAT_FINAL_ASSEMBLY));
       PetscCall(KSPSetOperators(ksp_, A_, A_));
@@ -117,6 +120,36 @@ void Solver::internal(std::vector<double> &f, bool matrix, double c_stiff, doubl
     matrix_cm_ = c_mass;
   }
   petsc_check(PetscLogEventEnd(ev, 0, 0, 0, 0), "PetscLogEventEnd");
+}
+
+PetscErrorCode Solver::add_interface_springs(double c_stiff) {
+  PetscFunctionBeginUser;
+  if (!spring_k_.empty())
+    for (int d = 6 * node_begin_; d < 6 * node_end_; ++d) {
+      if (spring_k_[d] == 0 || kind_[d] == 1 || (kind_[d] == 2 && kind_[master_[d]] == 1)) continue;
+      const PetscInt row = kind_[d] == 2 ? master_[d] : d, col = d;
+      const PetscScalar v = c_stiff * spring_k_[d];
+      PetscCall(MatSetValues(A_, 1, &row, 1, &col, &v, ADD_VALUES));
+    }
+  PetscFunctionReturn(0);
+}
+
+void Solver::refresh_springs() {
+  auto run = [&]() -> PetscErrorCode {
+    PetscFunctionBeginUser;
+    PetscCall(PetscLogEventBegin(detail::ev_spring_refresh, 0, 0, 0, 0));
+    PetscCall(MatCopy(A_struct_, A_, SAME_NONZERO_PATTERN));
+    PetscCall(add_interface_springs(struct_ck_));
+    PetscCall(MatAssemblyBegin(A_, MAT_FINAL_ASSEMBLY));
+    PetscCall(MatAssemblyEnd(A_, MAT_FINAL_ASSEMBLY));
+    PetscCall(KSPSetOperators(ksp_, A_, A_));  // the next solve factorises the changed operator
+    PetscCall(PetscLogEventEnd(detail::ev_spring_refresh, 0, 0, 0, 0));
+    PetscFunctionReturn(0);
+  };
+  petsc_check(run(), "spring refresh of the tangent");
+  matrix_valid_ = true;
+  matrix_ck_ = struct_ck_;
+  matrix_cm_ = struct_cm_;
 }
 
 }  // namespace shellfe

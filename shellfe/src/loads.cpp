@@ -64,6 +64,7 @@ void Solver::set_interface_springs(const std::vector<double> &k, const std::vect
   // Modified Newton may keep a tangent formed with the previous springs (-shell_tangent_reuse_persists): the
   // residual has the new ones, the iteration converges to the same state, the tangent is refreshed if it slows.
   const bool keep_tangent = problem_.analysis.nonlinear && tangent_reuse_ > 0 && tangent_persists_;
+  springs_changed_ = true;
   if (k.empty() && u0.empty()) {
     spring_k_.clear();
     spring_u0_.clear();

@@ -133,7 +133,11 @@ SolveInfo Solver::newton(const std::vector<double> &fe, const std::vector<double
       ++tangent_age_;
       if (tangent_persists_) u_back = u_, R_back = R_, th_back = theta_, inc_back = inc;
     } else {
-      internal(ftmp, true, ck, cm);  // tangent (linear mode: assembled once and reused)
+      if (spring_refresh_ && springs_changed_ && struct_valid_ && struct_ck_ == ck && struct_cm_ == cm)
+        refresh_springs();  // the last element tangents with the new springs
+      else
+        internal(ftmp, true, ck, cm);  // tangent (linear mode: assembled once and reused)
+      springs_changed_ = false;
       tangent_age_ = 0;
     }
     prev_residual = info.residual;
@@ -168,6 +172,7 @@ SolveInfo Solver::solve_static(int steps) {
     if (verbose_ && rank_ == 0) std::printf("shellfe:   Newton failed; solving again with a new tangent from the last state\n");
     u_ = u0, theta_ = th0, R_ = R0;
     matrix_valid_ = false;
+    struct_valid_ = false;
     tangent_age_ = 0;
     const bool persists = tangent_persists_;
     tangent_persists_ = false;

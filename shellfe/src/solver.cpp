@@ -10,7 +10,7 @@
 namespace shellfe {
 
 namespace detail {
-PetscLogEvent ev_force = 0, ev_tangent = 0;
+PetscLogEvent ev_force = 0, ev_tangent = 0, ev_spring_refresh = 0;
 }  // namespace detail
 
 namespace {
@@ -39,6 +39,7 @@ PetscErrorCode register_events() {
   if (!detail::ev_force) {
     PetscCall(PetscLogEventRegister("ShellIntForce", KSP_CLASSID, &detail::ev_force));
     PetscCall(PetscLogEventRegister("ShellTangent", KSP_CLASSID, &detail::ev_tangent));
+    PetscCall(PetscLogEventRegister("ShellSpringRefresh", KSP_CLASSID, &detail::ev_spring_refresh));
   }
   PetscFunctionReturn(0);
 }
@@ -94,6 +95,7 @@ Solver::~Solver() {
   if (snes_x_) (void)VecDestroy(&snes_x_);
   if (ksp_) (void)KSPDestroy(&ksp_);
   if (A_) (void)MatDestroy(&A_);
+  if (A_struct_) (void)MatDestroy(&A_struct_);
   if (b_) (void)VecDestroy(&b_);
   if (x_sol_) (void)VecDestroy(&x_sol_);
   if (x_all_) (void)VecDestroy(&x_all_);
@@ -191,6 +193,9 @@ void Solver::setup_petsc() {
     PetscCall(PetscOptionsGetReal(NULL, "shell_", "-tangent_refresh_ratio", &ratio, NULL));
     if (!(ratio > 0 && ratio <= 1)) throw Error("-shell_tangent_refresh_ratio must be in (0, 1]");
     tangent_refresh_ = ratio;
+    PetscBool spring_refresh = tangent_persists_ ? PETSC_TRUE : PETSC_FALSE;
+    PetscCall(PetscOptionsGetBool(NULL, "shell_", "-tangent_spring_refresh", &spring_refresh, NULL));
+    spring_refresh_ = spring_refresh && problem_.analysis.nonlinear && tangent_reuse_ > 0;
     PetscBool predictor = tangent_reuse_ > 0 ? PETSC_TRUE : PETSC_FALSE;
     PetscCall(PetscOptionsGetBool(NULL, "shell_", "-predictor", &predictor, NULL));
     predictor_ = predictor;
@@ -284,6 +289,7 @@ std::vector<Mat3> Solver::element_frames() const {
 
 void Solver::apply_rigid_motion(const Mat3 &Q, const Vec3 &o, const Vec3 &t) {
   have_conv_ = have_inc_ = predicted_ = false;
+  struct_valid_ = false;  // the kept element tangents belong to the unrotated mesh
   for (int n = 0; n < N_; ++n) {
     u_[n] = Q * (X_[n] + u_[n] - o) + o + t - X_[n];
     R_[n] = Q * R_[n];

@@ -26,7 +26,7 @@ inline double norm2(const std::vector<double> &v) {
 // Events for -log_view (bench/fe_exchange): the element loop for the internal force alone and for the tangent with
 // its assembly; the factorisation and the solves are PETSc's own events (MatLUFactorNum, MatSolve). Registered
 // once by the first Solver (solver.cpp), used by the assembly (assembly.cpp).
-extern PetscLogEvent ev_force, ev_tangent;
+extern PetscLogEvent ev_force, ev_tangent, ev_spring_refresh;
 
 }  // namespace detail
 

@@ -103,6 +103,7 @@ void Solver::restore_state(const std::vector<double> &in) {
   have_conv_ = have_inc_ = predicted_ = false;
   matrix_valid_ = false;
   matrix_cm_ = matrix_ck_ = -1;
+  struct_valid_ = false;
   tangent_age_ = 0;
 }
 

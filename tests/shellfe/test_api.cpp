@@ -1,6 +1,7 @@
 // Partner API (used by the coupling layer) and the input readers: partner forces equal the same problem load,
 // set_prescribed moves a head, a general quad-mesh file gives the same answer as the plate generator, and the
 // keyword input reproduces the C++-built problem.
+#include <random>
 #include <cstdio>
 #include <fstream>
 
@@ -141,6 +142,52 @@ TEST(ShellApi, InterfaceSpringsAtTheTip) {
     for (int n : tip) w += s.displacements()[n].z() / tip.size();
     EXPECT_NEAR(w / (ks * 0.002 / (ks + kb)), 1.0, 0.01);
   }
+}
+
+// Modified Newton across solves whose interface springs change (the coupled run's exchanges: contacts open and
+// close, so the springs change at every exchange): the kept tangent, refreshed with the new springs on the last
+// element tangents (-shell_tangent_spring_refresh, on by default), must reach the equilibrium that full Newton
+// reaches from the same loads and springs. A cantilever bent to a tip deflection of about a fifth of its length
+// (geometrically nonlinear), springs on every node in z with a pattern that changes at each of 12 solves (a third
+// of them off), the tip load rising by 2 % per solve. Full Newton is the other driver of the same equations; both
+// converge to tol 1e-8 on the residual, so their states must agree to about that (1e-6 of the largest
+// displacement).
+TEST(ShellApi, SpringRefreshReachesFullNewtonsEquilibrium) {
+  const double L = 1, b = 0.1, t = 0.01, E = 1e9, I = b * t * t * t / 12, kb = 3 * E * I / (L * L * L);
+  Problem p = cantilever(L, b, t, E, 0.0, 20, 1);
+  p.analysis.nonlinear = true;
+  Problem pm = p, pf = p;
+  pm.analysis.tangent_reuse = 100;  // modified Newton: tangent kept across solves, spring refresh on
+  pf.analysis.tangent_reuse = 0;    // full Newton
+  Solver sm(pm, PETSC_COMM_WORLD), sf(pf, PETSC_COMM_WORLD);
+  const int N = sm.num_nodes();
+  const auto &tip = sm.node_set("tip");
+  std::mt19937 rng(20261221);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  double worst = 0, wmax = 0;
+  for (int solve = 0; solve < 12; ++solve) {
+    std::vector<double> k(3 * N, 0.0), u0(3 * N, 0.0), f(3 * N, 0.0);
+    for (int n = 0; n < N; ++n) {
+      const double r = uni(rng);
+      k[3 * n + 2] = r < 1.0 / 3 ? 0.0 : 0.2 * kb * r / N;  // a third of the contacts open
+    }
+    const double P = -6.0 * (1 + 0.02 * solve);
+    for (int n : tip) f[3 * n + 2] = P / tip.size();
+    for (Solver *s : {&sm, &sf}) {
+      s->set_interface_springs(k, u0);
+      s->set_external_forces(f, 3);
+      s->solve_static(1);
+    }
+    double d = 0;
+    for (int n = 0; n < N; ++n) {
+      d = std::max(d, (sm.displacements()[n] - sf.displacements()[n]).norm());
+      wmax = std::max(wmax, sf.displacements()[n].norm());
+    }
+    worst = std::max(worst, d);
+  }
+  if (rank() == 0) std::printf("spring refresh: largest state difference %.3e m, largest displacement %.3e m\n", worst, wmax);
+  EXPECT_GT(wmax, 0.15 * L);  // the nonlinear regime the test claims
+  EXPECT_LT(worst, 1e-6 * wmax);
 }
 
 // Element set by box: a pressure on the elements below a height loads only that part of the plate. A clamped plate

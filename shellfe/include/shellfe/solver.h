@@ -129,6 +129,11 @@ class Solver {
   double dof_value(int d) const;
   double support_force(int d) const;  // support spring force k (u - anchor) on dof d (0 without a spring)
   void internal(std::vector<double> &f, bool matrix, double c_stiff, double c_mass);
+  // Adds c_stiff times the interface springs to the operator's rows (assembly.cpp; before MatAssembly).
+  PetscErrorCode add_interface_springs(double c_stiff);
+  // Modified Newton's cheaper tangent refresh: the operator without the interface springs, kept from the last
+  // element tangents (A_struct_), plus the current springs; then a new factorisation, without new element tangents.
+  void refresh_springs();
   // The current state of element e's four nodes: displacements and rotations (nonlinear), or the 24 global dofs
   // u, theta per node (linear)
   void element_state(int e, std::array<Vec3, 4> &u, std::array<Mat3, 4> &R) const;
@@ -199,6 +204,16 @@ class Solver {
   int tangent_reuse_ = 0;  // modified Newton: problem.analysis.tangent_reuse or -shell_tangent_reuse
   bool tangent_persists_ = false;  // -shell_tangent_reuse_persists: keep the tangent when the interface springs change
   double tangent_refresh_ = 0.25;  // -shell_tangent_refresh_ratio: new tangent if the residual falls by less
+  // -shell_tangent_spring_refresh (default: on with tangent_persists_): a refresh after the interface springs
+  // changed first re-uses the element tangents of the last full one (A_struct_, formed with struct_ck_, struct_cm_)
+  // with the new springs. In a coupled run the springs change at every exchange (contacts open and close) and are
+  // the stiffest part of the operator, while the plates' own tangent changes little between exchanges; a refresh
+  // with clean springs that still converges slowly forms new element tangents.
+  bool spring_refresh_ = false;
+  Mat A_struct_ = nullptr;
+  bool struct_valid_ = false;
+  double struct_ck_ = -1, struct_cm_ = -1;
+  bool springs_changed_ = false;  // the interface springs changed since the operator was last formed
   bool predictor_ = false;  // -shell_predictor: predict() starts the next static solve from the extrapolated state
   bool have_conv_ = false, have_inc_ = false, predicted_ = false;
   std::vector<Vec3> conv_u_, conv_th_, inc_u_, inc_w_;  // state after the last static solve, its increment
