@@ -139,6 +139,32 @@ void ClosureAnalysis::expected_warnings(ClosureResult& res) const {
     }
 }
 
+void ClosureAnalysis::shape_test(ClosureResult& res, double zs) const {
+  ShapeTest& t = res.shape;
+  t = ShapeTest();
+  t.tested = true;
+  t.alpha = std::erfc(setup_.search.noise_z / std::sqrt(2.0));
+  const Candidate* best = nullptr;
+  for (const auto& c : res.candidates) {
+    if (c.signature_snr < setup_.search.signature_snr_min) continue;
+    ++t.directions;
+    const double drop = res.chi2_before - c.chi2_lin;
+    if (!best || drop > t.chi2_drop) best = &c, t.effect = c.name, t.chi2_drop = drop;
+  }
+  if (!best) return;
+  // chi2 with one degree of freedom: P(X > x) = erfc(sqrt(x / 2))
+  t.p = std::min(1.0, t.directions * std::erfc(std::sqrt(std::max(t.chi2_drop, 0.0) / 2.0)));
+  // and, as for a candidate above the noise, a strength that one unseen packing would not give (the data come
+  // from one specimen, the noise model holds the scatter of the packings' mean)
+  t.significant = t.p < t.alpha && stands_out(best->s_lin, best->s_pack, best->s_std, zs);
+  if (t.significant)
+    t.text = "the residual is within noise in total (chi2 " + format_number(res.chi2_before) + " <= " +
+             format_number(res.noise_limit) + "), but not in shape: along " + t.effect + " it drops by " +
+             format_number(t.chi2_drop) + ", which noise gives with p = " + format_number(t.p) + " (best of " +
+             std::to_string(t.directions) + " directions; threshold " + format_number(t.alpha) +
+             "). No effect is added (the verdict rule), but the model misses the data's shape along that direction";
+}
+
 // Two effects at once, when the best single one leaves the residual above the noise. Every pair of the best
 // effect with another candidate whose signature stands out of its packing noise is fitted jointly in the
 // linearisation (both whitened signatures against the baseline residual, strengths clamped to their ranges); the
@@ -320,13 +346,16 @@ ClosureResult ClosureAnalysis::run() {
   };
   // A residual already within noise needs nothing: any candidate would fit noise (data scatter and the unseen
   // packing), however much it lowers the criterion. The signatures above stay in the report for the record.
-  if (res.chi2_before <= res.noise_limit) return no_effect("no effect is added to a residual within noise");
-  std::vector<size_t> top;
   // The packing-equivalent strength is a scale estimated from K packings (K - 1 degrees of freedom), so the
   // guard "|strength| > z x s_pack" takes the Student-t quantile with the normal z's two-sided confidence
   // (z = 2: 95.4 %; K = 3 gives 4.53, K = 5 gives 2.87): with K = 3 a single unseen packing otherwise passes
   // for an effect (measured: 300 particles, a no-effect control "explained" by rolling friction at 3.9 s_pack).
   const double zs = student_t_like_normal(setup_.search.strength_z, static_cast<int>(setup_.search.seeds.size()) - 1);
+  if (res.chi2_before <= res.noise_limit) {
+    shape_test(res, zs);
+    return no_effect("no effect is added to a residual within noise");
+  }
+  std::vector<size_t> top;
   res.strength_factor = zs;
   for (size_t i = 0; i < res.candidates.size() && top.size() < 2; ++i)
     if (res.candidates[i].delta_ic < 0.0 && res.candidates[i].signature_snr >= setup_.search.signature_snr_min &&

@@ -54,6 +54,25 @@ struct ExpectedWarning {
   std::string text;     // the sentence of the report
 };
 
+// The shape of a residual that is within noise in total. The total chi2 has n degrees of freedom; a systematic
+// residual along one direction (a few neighbouring points off to the same side) can hide in it. The test asks how
+// much of chi2 the best catalog direction removes (linearised, strength within its range): under pure noise that
+// drop is chi2 with one degree of freedom, and the best of M directions is taken, so its p-value is M times the
+// one-direction tail (Bonferroni). If p is below the two-sided normal tail at noise_z and the strength along that
+// direction passes the packing guard (strength_z x its packing-equivalent strength, as a candidate above the noise
+// must), the report says that the residual is not noise-like and along which candidate it lies. The verdict stays
+// no_effect_needed: an effect is not added to a residual within noise.
+struct ShapeTest {
+  bool tested = false;
+  std::string effect;     // the candidate direction that removes most of chi2
+  double chi2_drop = 0;   // chi2 before minus the linearised chi2 along it
+  int directions = 0;     // the candidates compared (signature/noise >= signature_snr_min)
+  double p = 1;           // Bonferroni-corrected p-value of the drop under pure noise
+  double alpha = 0;       // the threshold: two-sided normal tail at noise_z
+  bool significant = false;
+  std::string text;       // the report's sentence (empty when not significant)
+};
+
 struct ClosureResult {
   std::string verdict;              // explained / partly_explained / unexplained / no_effect_needed
   std::string message;
@@ -66,6 +85,7 @@ struct ClosureResult {
   std::vector<PairPoint> pair_points;   // its real-run joint fit (strength of the best, of the second, chi2)
   double chi2_single = 0;           // real-run chi2 of the best single effect (before a pair was accepted)
   std::string pair_message;         // why the pair was or was not accepted
+  ShapeTest shape;                  // the shape of a residual within noise (tested only then)
   double chi2_before = 0, chi2_after = 0;
   int n = 0;                        // compared entries
   double noise_limit = 0;           // chi2 counted as noise: n + z sqrt(2n)
@@ -93,6 +113,7 @@ class ClosureAnalysis {
   double chi2(const Prediction& p) const;
   double penalty() const;
   void expected_warnings(ClosureResult& res) const;
+  void shape_test(ClosureResult& res, double strength_factor) const;
   void fit_pair(ClosureResult& res, const Eigen::MatrixXd& A, const Eigen::VectorXd& w0, double pen, double zs,
                 const EffectSpec& first);
 

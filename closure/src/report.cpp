@@ -126,6 +126,12 @@ void write_report(const std::string& out_dir, const Setup& setup, const Measured
     j["warnings"].push_back({{"effect", w.effect}, {"strength", jnum(w.strength)},
                              {"expected_min", jnum(w.expected_min)}, {"expected_max", jnum(w.expected_max)},
                              {"expected_source", w.source}, {"text", w.text}});
+  if (r.shape.tested)
+    j["shape_test"] = {{"effect", r.shape.effect}, {"chi2_drop", jnum(r.shape.chi2_drop)},
+                       {"directions", r.shape.directions}, {"p", jnum(r.shape.p)}, {"alpha", jnum(r.shape.alpha)},
+                       {"significant", r.shape.significant}, {"text", r.shape.text}};
+  else
+    j["shape_test"] = nullptr;
   j["fit_points"] = Json::array();
   for (const auto& p : r.fit_points) j["fit_points"].push_back({{"strength", jnum(p.s)}, {"chi2", jnum(p.chi2)}});
   j["candidates"] = Json::array();
@@ -171,6 +177,7 @@ void write_report(const std::string& out_dir, const Setup& setup, const Measured
     << " model runs, " << ctx.runs_reused << " reused from the cache\n\n"
     << "**Verdict: " << r.verdict << "** — " << r.message << "\n\n";
   for (const auto& w : r.warnings) m << "**Warning:** " << w.text << "\n\n";
+  if (r.shape.significant) m << "**Warning (shape):** " << r.shape.text << "\n\n";
   m     << "chi2 (generalised, DEM scatter + data uncertainty as noise): before " << num(r.chi2_before) << ", after "
     << num(r.chi2_after) << "; noise level " << num(r.noise_limit) << " (n + " << num(setup.search.noise_z)
     << " sqrt(2n))\n\n## Candidates (ranked by " << setup.search.criterion << ")\n\n"

@@ -1,7 +1,8 @@
 """The closure tool's logic against fake_lmp.py, a closed-form stand-in for lmp whose effects are known exactly:
 1. an undeclared catalog effect on an unseen packing is named, its strength recovered within 25 %, the weighted
    error at least halved (the tool's own validation checks, against the truth it is not told);
-2. data without an effect get none, nor does a residual within noise;  3. an effect outside the catalog ends unexplained; a hidden variable that acts
+2. data without an effect get none, nor does a residual within noise, whose shape is tested (a systematic one is
+   reported along its catalog direction, a noise-like one is not);  3. an effect outside the catalog ends unexplained; a hidden variable that acts
    in the preparation (fake_triaxial.cfg with a preparation stage) is applied to the truth run's preparation and the report states the
    truth's and the baseline's porosity;
 4. a repeated analysis computes nothing (cache), a changed include file or model binary recomputes everything; a
@@ -42,6 +43,9 @@ VALIDATIONS = {
     'hidden': (None, ['--effect', 'hidden:eff_xkratio', '--strength', '0.6', '--seed', '10091']),
     # packing 10141 with a small out-of-catalog change (kn/ks x 1.03) is within noise
     'within_noise': (None, ['--effect', 'hidden:eff_xkratio', '--strength', '0.03', '--seed', '10141']),
+    # a catalog effect too small to lift chi2 above the noise level, but systematic: the shape test names it
+    'stiffness_small': (None, ['--effect', 'contact_stiffness', '--strength', '0.15', '--seed', '10069',
+                               '--noise-seed', '5']),
     # two catalog effects at once (shape 0.1 and stiffness 1.0 on packing 10069)
     'pair': (None, PAIR + ['--set', 'search.max_effects=2']),
     'pair_single': (None, PAIR),
@@ -214,6 +218,45 @@ def test_residual_within_noise_gets_no_effect(validated):
     assert rep and rep['chi2_before'] <= rep['noise_limit_chi2'] and \
         min(c['delta_BIC'] for c in rep['candidates']) < 0 and rep['effect_added'] == '' and \
         rep['verdict'] == 'no_effect_needed', f'residual within noise: {detail}'
+
+
+def shape_p(rep):
+    """the shape test's p-value recomputed from the report's candidates (here, not by the tool): the best chi2 drop
+    along a candidate with signature/noise >= 3 (the set-up's signature_snr_min), chi2 with one degree of freedom,
+    times the number of candidates compared (the report's numbers carry 6 digits: p agrees to 1e-3)"""
+    drops = [rep['chi2_before'] - c['chi2_linearised'] for c in rep['candidates'] if c['signature_snr'] >= 3.0]
+    return min(1.0, len(drops) * math.erfc(math.sqrt(max(max(drops), 0.0) / 2))), len(drops)
+
+
+def test_control_within_noise_has_a_noise_like_shape(validated):
+    # the control's residual (no effect) is within noise and its shape is noise-like: no shape warning (its best
+    # direction, surface roughness, removes 5.75 of chi2 53: p 0.066 over 4 directions, and its strength is inside
+    # the packing guard)
+    r, rep = validated('none')
+    st = rep and rep.get('shape_test')
+    detail = st and 'chi2 %.4g (noise level %.4g), best direction %s, drop %.3g, p %.3g' % (
+        rep['chi2_before'], rep['noise_limit_chi2'], st['effect'], st['chi2_drop'], st['p']) or r.stderr[-500:]
+    print(detail)
+    assert rep and rep['chi2_before'] <= rep['noise_limit_chi2'] and st and st['significant'] is False and \
+        abs(st['p'] - shape_p(rep)[0]) <= 1e-3 * shape_p(rep)[0], f'control shape: {detail}'
+
+
+def test_systematic_residual_within_noise_is_reported(validated, tmp):
+    # contact_stiffness 0.15 (a third of the validated 0.5) keeps chi2 under the noise level: no effect is added (the
+    # verdict rule), but the report says that the residual lies along contact_stiffness, with the p-value computed
+    # here
+    r, rep = validated('stiffness_small')
+    st = rep and rep.get('shape_test')
+    p, m = shape_p(rep) if rep else (None, 0)
+    detail = st and 'verdict %s, chi2 %.4g (noise level %.4g), direction %s, drop %.3g, p %.3g (here %.3g over %d)' % (
+        rep['verdict'], rep['chi2_before'], rep['noise_limit_chi2'], st['effect'], st['chi2_drop'], st['p'], p, m) \
+        or r.stderr[-500:]
+    print(detail)
+    md = open(os.path.join(tmp, 'stiffness_small', 'closure_report.md')).read() if rep else ''
+    assert rep and rep['verdict'] == 'no_effect_needed' and rep['chi2_before'] <= rep['noise_limit_chi2'] and \
+        st['significant'] is True and st['effect'] == 'contact_stiffness' and \
+        abs(st['p'] - p) <= 1e-3 * p and p < math.erfc(2 / math.sqrt(2)) and st['directions'] == m and \
+        'Warning (shape):' in md and 'contact_stiffness' in md, f'systematic residual within noise: {detail}'
 
 
 def test_change_below_detectable_size_not_counted(validated, tmp):
