@@ -8,8 +8,11 @@ s = their sample standard deviation; both averaged over the last half of the out
 (The first version compared with 3 s of three seeds: a sample standard deviation of three values is too uncertain
 for a 3-sigma band, and it failed in CI with a 1-rank load inside the seeds' range of the earlier run.)
 
-usage: python3 -m pytest run_hload_ranks.py [--particles N (800)] [--d-end m (0.002)]   (lmp, shellfe, mpiexec,
-       sources from DSPILE_*)
+With --more-ranks 4,8 seed A also runs on those rank counts (oversubscribed on a 2-core machine), and each must
+lie in the same interval (bench/hload_ranks.sh; CTest runs 1 and 2 only).
+
+usage: python3 -m pytest run_hload_ranks.py [--particles N (800)] [--d-end m (0.002)] [--more-ranks R[,R]]
+       (lmp, shellfe, mpiexec, sources from DSPILE_*)
 """
 import math
 import os
@@ -45,10 +48,13 @@ def scatter(request, tmp_path_factory):
     seeds' sample standard deviation s and of |1 rank - mean of the seeds| d"""
     n_part = option(request.config, 'particles') or '800'
     d_end = option(request.config, 'd_end') or '0.002'
+    more = [int(r) for r in (option(request.config, 'more_ranks') or '').split(',') if r.strip()]
     top = str(tmp_path_factory.mktemp('hload_ranks'))
     runs = {'A1': run('A1', SEEDS['A'], 1, top, n_part, d_end)}
     for k in SEEDS:
         runs[k + '2'] = run(k + '2', SEEDS[k], 2, top, n_part, d_end)
+    for r in more:
+        runs[f'A{r}'] = run(f'A{r}', SEEDS['A'], r, top, n_part, d_end)
     seeds = [k + '2' for k in SEEDS]
     n_s = len(seeds)
     n = min(len(v) for v in runs.values())
@@ -65,7 +71,12 @@ def scatter(request, tmp_path_factory):
     print(f'load at {end:.2f} mm: ' + ', '.join(f'{k} {v[n - 1][1]:.2f} N' for k, v in runs.items()))
     print(f'mean over the last half: seed scatter s = {s:.3f} N, |1 rank - mean of the seeds| = {d:.3f} N, '
           f'99 % prediction limit {limit:.3f} N')
-    return s, d, limit
+    # the other rank counts, measured the same way
+    others = {}
+    for r in more:
+        others[r] = sum(abs(runs[f'A{r}'][i][1] - sum(runs[k][i][1] for k in seeds) / n_s) for i in idx) / len(idx)
+        print(f'|{r} ranks - mean of the seeds| = {others[r]:.3f} N')
+    return s, d, limit, others
 
 
 def test_the_seeds_scatter(scatter):
@@ -73,5 +84,14 @@ def test_the_seeds_scatter(scatter):
 
 
 def test_1_rank_within_prediction_interval_of_2_rank_seeds(scatter):
-    s, d, limit = scatter
+    s, d, limit, _ = scatter
     assert d <= limit, f'1 DEM rank outside the 99 % prediction interval of the 2-rank seeds: {d:.3f} N > {limit:.3f} N'
+
+
+def test_more_ranks_within_prediction_interval_of_2_rank_seeds(scatter):
+    s, _, limit, others = scatter
+    if not others:
+        pytest.skip('no --more-ranks given (bench/hload_ranks.sh gives 4,8)')
+    out = {r: d for r, d in others.items() if d > limit}
+    assert not out, 'DEM rank counts outside the 99 % prediction interval of the 2-rank seeds: ' + \
+        ', '.join(f'{r} ranks {d:.3f} N' for r, d in out.items()) + f' > {limit:.3f} N'

@@ -14,7 +14,9 @@ Runs (1 DEM rank, N particles Toyoura x36, head travel D_END, plates shell, head
   ranks2    as `whole` on 2 DEM ranks: the scale of the rank count (another summation order, DEM's chaos);
   on2ranks  the killed run's folder (copied before its resume) resumed on 2 DEM ranks: a restart 1 -> 2 ranks;
   on1rank   a copy of ranks2's folder, its newest checkpoint removed, resumed on 1 rank from the one before: a
-            restart 2 -> 1 ranks.
+            restart 2 -> 1 ranks;
+  mpmd      the killed run's folder (copied before its resume) resumed with shellfe as the second application of
+            one mpirun (partner mpmd): a restart spawned -> MPMD.
 Checks:
   * checkpoints do not change the run: `whole` = `single` to all digits (load_displacement.csv);
   * resume_point.py finds a complete checkpoint and cuts the CSVs there; the resumed run ends cleanly;
@@ -25,6 +27,9 @@ Checks:
   * resumed on 2 ranks: ends cleanly with the same rows, and after S its load is no farther from `whole` than the
     run boundary and the rank count together move it (the sum of the two largest differences); resumed on 1 rank
     from the 2-rank run's checkpoint: the same, against `ranks2`;
+  * resumed under MPMD: the same steps, rows up to S identical, after S within the run boundary's difference; its
+    particle snapshots (text dumps there) become .vtp files with the dumps' positions and radii; a new run with
+    partner mpmd is refused before the preparation;
   * the restored partner writes its own plate series (plates_from_S.pvd) and the first series stays;
   * bad input: a resume with another setting (fric) is refused naming the variable, its value and the
     checkpoint's; resume_point.py on a folder without checkpoints stops with a message; a resume with plates
@@ -43,11 +48,12 @@ import time
 
 import pytest
 
-from dspile_checks import (SRC, hload_checkpoint_size, hload_cmd, hload_loads, hload_steps,
+from dspile_checks import (SHELLFE, SRC, hload_checkpoint_size, hload_cmd, hload_loads, hload_steps,
                           largest_load_difference, run, run_hload, run_log)
 
 GUARD = 600.0
 RESUME_POINT = os.path.join(SRC, 'scripts', 'resume_point.py')
+DUMP_TO_VTP = os.path.join(SRC, 'scripts', 'dump_to_vtp.py')
 
 
 @pytest.fixture(scope='module')
@@ -116,7 +122,9 @@ def killed(size, top, whole):
     assert p.returncode != 0 and not done, f'the run was not killed during the loading (rc {p.returncode})'
     on2 = os.path.join(top, 'on2ranks')
     shutil.copytree(killed, on2)
-    return killed, on2
+    mpmd = os.path.join(top, 'mpmd')
+    shutil.copytree(killed, mpmd)
+    return killed, on2, mpmd
 
 
 @pytest.fixture(scope='module')
@@ -237,6 +245,77 @@ def test_resumed_on_1_rank_from_a_2_rank_checkpoint(size, top, ranks2, d_boundar
     assert hload_steps(on1) == hload_steps(out2) and d_on1 <= d_boundary + d_ranks, \
         "resumed on 1 rank: not the 2-rank run's steps, or farther from it than a run boundary and the rank count: " \
         f'{d_on1} > {d_boundary} + {d_ranks}'
+
+
+@pytest.fixture(scope='module')
+def on_mpmd(size, killed, step):
+    """spawned -> MPMD: the same checkpoint resumed with shellfe as the second application of the mpirun (in.hload
+    -var partner mpmd), started the way include/hload_couple_mpmd.in prints: the checkpointed run's plates.in, its
+    shellfe_opts (from the checkpoint's settings) and the restored partner's own output prefix; its loads"""
+    n, d_end, ck = size
+    out = killed[2]
+    subprocess.run([sys.executable, RESUME_POINT, out], capture_output=True, text=True)
+    settings = open(os.path.join(out, 'checkpoint', 'loading.settings')).read().splitlines()
+    opts = next(l.split(None, 1)[1] for l in settings if l.startswith('shellfe_opts '))
+    cmd = hload_cmd(out, n, d_end, *ck, '-var', 'resume', str(step), '-var', 'partner', 'mpmd') + \
+        [':', '-np', '1', SHELLFE, '-in', os.path.join(out, 'plates.in'), '-partner'] + opts.split() + \
+        ['-shell_output_prefix', os.path.join(out, f'plates_from_{step}')]
+    rc, text, secs = run(cmd, out, GUARD)
+    print(f'resumed under MPMD: {secs:.1f} s')
+    assert rc == 0, f'the checkpoint of a spawned run does not resume under MPMD (exit {rc}):\n' + text[-2500:]
+    r = subprocess.run([sys.executable, DUMP_TO_VTP, out], capture_output=True, text=True)
+    assert r.returncode == 0, 'scripts/dump_to_vtp.py failed: ' + r.stderr
+    return hload_loads(out)
+
+
+def test_resumed_under_mpmd(whole, killed, step, after, d_boundary, resumed, on_mpmd):
+    # the same steps, the rows up to S the uninterrupted run's, and after S no farther from it than a run boundary
+    # moves it (the same bound as the spawned resume; the launch changes no computation)
+    lw = whole[1]
+    d_mpmd = largest_load_difference(on_mpmd, lw, after)
+    same_as_spawned = all(on_mpmd.get(s) == resumed.get(s) for s in lw)
+    print(f'after step {step}: resumed under MPMD - uninterrupted {d_mpmd:.4g} N (run boundary {d_boundary:.4g} N); '
+          f'identical to the spawned resume: {same_as_spawned}')
+    differ = [s for s in lw if s <= step and on_mpmd.get(s) != lw[s]]
+    assert hload_steps(killed[2]) == hload_steps(whole[0]) and not differ and d_mpmd <= d_boundary, \
+        f'resumed under MPMD: steps {hload_steps(killed[2])}, rows up to S differing at {differ}, ' \
+        f'load after S {d_mpmd} N from the uninterrupted run against the run boundary {d_boundary} N'
+
+
+def test_mpmd_snapshots_become_vtp(killed, on_mpmd):
+    # under MPMD the particle snapshots are text dumps (include/hload_dump_mpmd.in); dump_to_vtp.py turns each into
+    # a .vtp with one point per particle at the dump's position and its radius (read back here with VTK's reader)
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    out = killed[2]
+    dumps = sorted(f for f in os.listdir(out) if f.startswith('particles_') and f.endswith('.dump'))
+    assert dumps, f'no particle dumps under MPMD: {sorted(os.listdir(out))}'
+    last = os.path.join(out, dumps[-1])
+    lines = open(last).read().splitlines()
+    names = next(l for l in lines if l.startswith('ITEM: ATOMS')).split()[2:]
+    n = int(lines[lines.index('ITEM: NUMBER OF ATOMS') + 1])
+    rows = [[float(x) for x in l.split()] for l in lines[-n:]]
+    rd = vtkXMLPolyDataReader()
+    rd.SetFileName(last[:-5] + '.vtp')
+    rd.Update()
+    poly = rd.GetOutput()
+    pts = vtk_to_numpy(poly.GetPoints().GetData()) if poly.GetPoints() else []
+    radius = vtk_to_numpy(poly.GetPointData().GetArray('radius')) if poly.GetPointData().GetArray('radius') else []
+    ix, ir = names.index('x'), names.index('radius')
+    worst = max((abs(pts[i][k] - rows[i][ix + k]) for i in range(n) for k in range(3)), default=float('inf')) \
+        if len(pts) == n else float('inf')
+    assert len(pts) == n and len(radius) == n and worst == 0.0 and \
+        all(radius[i] == rows[i][ir] for i in range(n)), \
+        f'{dumps[-1]}: {len(pts)} points and {len(radius)} radii for {n} atoms, largest position difference {worst}'
+
+
+def test_new_run_under_mpmd_refused(size, top):
+    # a new run cannot start its partner under MPMD (plates.in is written after the preparation): refused at once
+    n, d_end, ck = size
+    out, rc, text = run_hload('mpmd_new', top, n, d_end, '-var', 'partner', 'mpmd', guard=120)
+    log, errors = run_log(out, text)
+    assert rc not in (0, None) and any('variable partner = mpmd with resume 0' in l for l in errors) and \
+        'Setting up run' not in log, f'a new run with partner mpmd was not refused before the preparation: {errors}'
 
 
 def test_restored_partner_writes_its_own_plate_series(killed, step, resumed):

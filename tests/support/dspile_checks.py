@@ -50,6 +50,8 @@ OPTIONS = {
     '--particles': dict(default=None, help='run_hload_*.py: particles of the specimen'),
     '--d-end': dict(default=None, help='run_hload_*.py: head displacement at the end [m]'),
     '--dem-ranks': dict(default=None, help='run_hload_shell.py: DEM ranks'),
+    '--more-ranks': dict(default='', metavar='R[,R]',
+                         help='run_hload_ranks.py: also seed A on these DEM rank counts (bench/hload_ranks.sh: 4,8)'),
     '--ckpt-every': dict(default=None,
                          help='run_hload_resume.py, run_hload_signal.py: steps between checkpoints'),
     '--psd': dict(default=None, help='run_hload_specimen.py: the size distribution'),
