@@ -46,7 +46,7 @@ for mesh in "6 20" "10 30" "20 60" "40 120"; do
   fe_ms=$(grep -o "FE solves [0-9.]* s ([0-9.]* ms" "$work/$name/stdout" | tail -1 | awk '{print $5}' | tr -d '(' || true)
   rows+="| coupled to shellfe | $((w * h)) | $t | $(python3 -c "print(f'{$N*$steps/$t:.4g}')") | $(python3 -c "print(f'{$t_rigid/$t:.3f}')") | ${wait_ms:-?} | ${fe_ms:-?} |"$'\n'
 done
-machine="$(uname -n), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
+machine="$(uname -n), ${DSPILE_CORES:-$(nproc)} cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
 table="### coupling overhead, $(date -u +%F) on $machine
 in.hload loading stage, N = $N (Toyoura x36), $steps steps to $d_end m, $np DEM ranks + 1 shellfe process,
 coupling every 50 steps

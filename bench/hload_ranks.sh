@@ -21,7 +21,7 @@ rc=$?
 set -e
 grep -E "rank\(s\):|^load at|^mean over|ranks - mean|passed|failed" "$log"
 cpu=$(lscpu | grep -m1 'Model name' | cut -d: -f2 | xargs)
-table="### DEM rank counts of the coupled test (bench/hload_ranks.sh), $(date -u '+%F %H:%M UTC') on $(uname -n), $(nproc) cores, $cpu
+table="### DEM rank counts of the coupled test (bench/hload_ranks.sh), $(date -u '+%F %H:%M UTC') on $(uname -n), ${DSPILE_CORES:-$(nproc)} cores, $cpu
 in.hload with shellfe plates, $n particles x36, heads to $d_end m; seed A on 1, 2, ${more//,/, } DEM ranks, seeds A-E
 on 2 (the spread), each rank count against the 99 % prediction interval of the 2-rank seeds (mean over the last half of
 the output points); pytest exit $rc (0: every rank count inside)

@@ -24,7 +24,7 @@ best = min(rows, key=lambda r: abs(float(r['head_disp_mm']) - x))
 print(f"{float(best['load_N']):.1f} N at {float(best['head_disp_mm']):.2f} mm")
 PY
 }
-machine="$(uname -n), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
+machine="$(uname -n), ${DSPILE_CORES:-$(nproc)} cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
 table="### main job, $(date -u +%F) on $machine
 scripts/hload.sh $* (inputs/in.hload, 10000 particles to 15 mm, 2 DEM ranks + 1 shellfe)
 

@@ -41,7 +41,7 @@ for line in open(sys.argv[1]):
     m = re.match(r'\s*([0-9.]+)%\s+(.*)$', line)
     if not m:
         continue
-    pct, sym = float(m.group(1)), m.group(2).strip()
+    pct, sym = float(m.group(1)), re.split(r'\s{2,}', m.group(2).strip())[0]
     name = next((g for g, pat in groups if re.search(pat, sym)), 'other')
     tot[name] += pct
     top[name].append((pct, re.sub(r'^\[\.\]\s*', '', sym)[:70]))
@@ -53,7 +53,7 @@ for g, v in tot.items():
 PY
 )
 cpu=$(lscpu | grep -m1 'Model name' | cut -d: -f2 | xargs)
-section="### DEM time in the coupled loading stage (bench/perf_coupled.sh), $(date -u '+%F %H:%M UTC') on $(uname -n), $(nproc) cores, $cpu
+section="### DEM time in the coupled loading stage (bench/perf_coupled.sh), $(date -u '+%F %H:%M UTC') on $(uname -n), ${DSPILE_CORES:-$(nproc)} cores, $cpu
 in.hload, 2000 particles x36, 2 x 300 elements, 1 DEM rank + 1 spawned shellfe; perf samples of the lmp process
 (499 Hz, $seconds s of the loading stage), grouped by symbol; $(grep "^Loop time" "$work/stdout" | tail -1)
 

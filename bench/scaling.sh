@@ -47,7 +47,7 @@ for np in 1 2 4; do
   t=$(run $np 2 2 1)
   rank_rows+="| $n10 | $np | $t | $(python3 -c "print(f'{$n10*$steps/$t:.4g}')") |"$'\n'
 done
-machine="$(uname -n), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
+machine="$(uname -n), ${DSPILE_CORES:-$(nproc)} cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
 table="### scaling, $(date -u +%F) on $machine
 rrlinear + damping/local on a confined periodic packing (N0 = $N0 replicated), $steps steps
 
@@ -59,7 +59,7 @@ cost growth exponent with particle count: $exponent (goal: 1.0, linear)
 | particles | ranks | loop time [s] | particle-steps/s |
 |---|---|---|---|
 $rank_rows
-(4 ranks on $(nproc) cores are oversubscribed: they show that the decomposition runs, not a speed-up)
+(4 ranks on ${DSPILE_CORES:-$(nproc)} cores are oversubscribed: they show that the decomposition runs, not a speed-up)
 "
 echo "$table"
 echo "$table" >> "$here/results.md"

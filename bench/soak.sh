@@ -61,7 +61,7 @@ for n in $vg_short $vg_long; do
   done
 done
 
-machine="$(uname -n), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
+machine="$(uname -n), ${DSPILE_CORES:-$(nproc)} cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
 table="### soak, $(date -u +%F) on $machine
 bench/soak.sh: bench/in.soak, 49 grains (weight 5.034 mN) resting on one shellfe plate (20 x 20 x 0.5 mm, 81
 nodes, linear static), 1 DEM rank + 1 spawned shellfe, every $every steps, $N exchanges ($((N * every)) steps)

@@ -28,7 +28,7 @@ export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:allocator_may_return_null=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 summary="$build/fuzz_summary.md"
 {
-  echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs); $(clang --version | head -1)"
+  echo "machine: ${DSPILE_CORES:-$(nproc)} cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs); $(clang --version | head -1)"
   echo "date: $(date -u '+%Y-%m-%d %H:%M UTC'); runs $runs, max_total_time $max_time s per target"
   echo
   echo "| target | executions | exec/s | time [s] | cov | ft | corpus | crashes |"

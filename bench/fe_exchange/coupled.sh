@@ -32,7 +32,7 @@ for every in $intervals; do
   rows+="| $every | before / after | | $(/usr/bin/python3 -c "print(f'{$fe_before/$fe_after:.2f}')") | | | |"$'\n'
 done
 cpu=$(lscpu | grep -m1 'Model name' | cut -d: -f2 | xargs)
-table="### FE partner in a coupled run (bench/fe_exchange/coupled.sh), $(date -u '+%F %H:%M UTC') on $(uname -n), $(nproc) cores, $cpu
+table="### FE partner in a coupled run (bench/fe_exchange/coupled.sh), $(date -u '+%F %H:%M UTC') on $(uname -n), ${DSPILE_CORES:-$(nproc)} cores, $cpu
 tests/coupling/in.interval_convergence: one plate (6 x 16 elements, 119 nodes), tethered grains, 2 mm at 0.05 m/s,
 1 DEM rank + 1 spawned shellfe; before = -shell_tangent_reuse 10 -shell_tangent_reuse_persists 0 -shell_predictor 0
 (the landed modified Newton), after = the partner's new default

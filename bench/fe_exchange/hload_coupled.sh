@@ -61,7 +61,7 @@ b=[float(x) for x in '${fe[before]}'.split()]; a=[float(x) for x in '${fe[after]
 lb=[float(x) for x in '${loop[before]}'.split()]; la=[float(x) for x in '${loop[after]}'.split()]
 print(f'{sum(b)/sum(a):.2f} (FE solve per exchange), {sum(lb)/sum(la):.2f} (loop time)')")
 cpu=$(lscpu | grep -m1 'Model name' | cut -d: -f2 | xargs)
-table="### FE partner in the main job's coupling (bench/fe_exchange/hload_coupled.sh), $(date -u '+%F %H:%M UTC') on $(uname -n), $(nproc) cores, $cpu
+table="### FE partner in the main job's coupling (bench/fe_exchange/hload_coupled.sh), $(date -u '+%F %H:%M UTC') on $(uname -n), ${DSPILE_CORES:-$(nproc)} cores, $cpu
 in.hload's loading stage to $d_end m, 2000 particles x36, 2 x 300 elements, 2 DEM ranks + 1 spawned shellfe, every
 50 steps; $repeats runs of each setting, alternating (mean +- half range); before = no spring refresh and nested
 dissection, spring refresh = shellfe's new default refresh with nested dissection, after = spring refresh and RCM

@@ -65,7 +65,7 @@ print(f'{max(abs(x-y) for x,y in zip(a,b))/s:.1e}')"
   done
 done
 cpu=$(lscpu | grep -m1 'Model name' | cut -d: -f2 | xargs)
-machine="$(uname -n), $(nproc) cores ($(lscpu | awk -F: '/^CPU\(s\)/{gsub(/ /,"",$2); print $2}') CPUs), $cpu"
+machine="$(uname -n), ${DSPILE_CORES:-$(nproc)} cores ($(lscpu | awk -F: '/^CPU\(s\)/{gsub(/ /,"",$2); print $2}') CPUs), $cpu"
 table="### FE partner per exchange (bench/fe_exchange/run.sh), $(date -u '+%F %H:%M UTC') on $machine
 in.hload's two plates (0.5 mm aluminium, 60 x 200 mm, clamped bottoms, heads fixed-guided and tied in X, 50 kPa
 air pressure), static nonlinear (co-rotational), tol 1e-8; fe_exchange replays the partner's exchanges without the

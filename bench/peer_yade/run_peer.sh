@@ -66,7 +66,7 @@ newer=$(find "$ROOT/liggghts_src" -type f -newer "$LMP" 2>/dev/null | head -3 | 
 T0=$SECONDS
 {
   [[ -z "$newer" ]] || echo "WARNING: sources newer than the LIGGGHTS binary: $newer"
-  echo "run_peer.sh started $(date '+%F %T') on $(hostname), $(nproc) cores"
+  echo "run_peer.sh started $(date '+%F %T') on $(hostname), ${DSPILE_CORES:-$(nproc)} cores"
   echo "N=$N EPS_END=$EPS_END ERATE=$ERATE SEEDS=$SEEDS LMP_VARS=$LMP_VARS YADE_ARGS=$YADE_ARGS"
   echo "LIGGGHTS: $LMP, binary of $(date -r "$LMP" '+%F %T'), md5 $(md5sum < "$LMP" | cut -c1-32)"
   echo "source: $(git -C "$ROOT" rev-parse HEAD 2>/dev/null || echo '?')$(git -C "$ROOT" diff --quiet HEAD -- liggghts_src inputs 2>/dev/null || echo ' (liggghts_src or inputs modified)')"

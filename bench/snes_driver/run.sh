@@ -45,7 +45,7 @@ for mesh in "6 20" "10 30"; do
 done
 
 cpu=$(lscpu | grep -m1 'Model name' | cut -d: -f2 | xargs)
-machine="$(uname -n), $(nproc) cores ($(lscpu | awk -F: '/^CPU\(s\)/{gsub(/ /,"",$2); print $2}') CPUs), $cpu"
+machine="$(uname -n), ${DSPILE_CORES:-$(nproc)} cores ($(lscpu | awk -F: '/^CPU\(s\)/{gsub(/ /,"",$2); print $2}') CPUs), $cpu"
 tables=$(/usr/bin/python3 - "$work" "$R" "$M" <<'EOF'
 import csv, glob, os, sys
 work, R, M = sys.argv[1], int(sys.argv[2]), sys.argv[3]
