@@ -7,12 +7,12 @@
 # every run and not timed (LIGGGHTS' last "Loop time" is
 # the loading stage's). fix shell/couple and shellfe report where the coupling time went (gather, partner wait,
 # FE solves). Prints a table and appends it to bench/results.md with the machine and date.
-# usage: bench/coupling_overhead.sh [N (2000)] [d_end m (0.003)] [ranks (2)]
+# usage: bench/coupling_overhead.sh [N (2000)] [d_end m (0.003)] [ranks (2)] [meshes ("6x20 10x30 20x60 40x120")]
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 top=$(cd "$here/.." && pwd)
 source "$top/scripts/env.sh"
-N=${1:-2000}; d_end=${2:-0.003}; np=${3:-2}
+N=${1:-2000}; d_end=${2:-0.003}; np=${3:-2}; meshes=${4:-6x20 10x30 20x60 40x120}
 work=$(mktemp -d)
 run() {  # name plates div_w div_h [more lmp arguments]
   local out="$work/$1"; mkdir -p "$out"
@@ -27,14 +27,16 @@ run rigid rigid 6 20
 t_rigid=$(loop_time "$work/rigid/log.liggghts"); steps=$(steps_of "$work/rigid/log.liggghts")
 rows="| rigid meshes | - | $t_rigid | $(python3 -c "print(f'{$N*$steps/$t_rigid:.4g}')") | 1 | - | - |"$'\n'
 # Fine meshes: a particle then has hundreds of triangles within reach, more than in.hload's neighbour `one` (200)
-# allows ("mesh neighbor list overflow"), and shellfe's default MUMPS factorises large plates far faster than the
-# PETSc LU that in.hload picks for its small ones (1200 elements per plate: 511 ms per exchange with PETSc LU).
-for mesh in "6 20" "10 30" "20 60" "40 120"; do
-  read -r w h <<<"$mesh"
+# allows ("mesh neighbor list overflow"). Every mesh uses in.hload's own linear solver (PETSc LU, RCM ordering):
+# shellfe's MUMPS, which this script used from 1200 elements per plate on, stops there with "factorization failed:
+# singular system" in the coupled run (its null-pivot detection, ICNTL(24); the same on commit cf1647f's binaries,
+# 2026-12-21), while PETSc's LU solves it.
+for mesh in $meshes; do
+  w=${mesh%x*}; h=${mesh#*x}
   name="shell_${w}x${h}"
   extra=()
   if ((w * h >= 1200)); then
-    extra=(-var neigh_one 2000 -var neigh_page 100000 -var shellfe_opts "-shell_pc_factor_mat_ordering_type nd")
+    extra=(-var neigh_one 2000 -var neigh_page 100000)
   fi
   run "$name" shell "$w" "$h" "${extra[@]}"
   t=$(loop_time "$work/$name/log.liggghts" || true)
