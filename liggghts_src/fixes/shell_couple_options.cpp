@@ -1,6 +1,7 @@
 #include "shell_couple_options.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
@@ -29,13 +30,28 @@ class Words {
     if (i + n >= narg_) illegal(std::string("keyword '") + kw + "' needs " + std::to_string(n) + " value(s)");
   }
   std::string text(int i) const { return arg_[i]; }
+  // A number >= lo; lo = -HUGE_VAL accepts any finite one. The bound is written as the user would type it (%g):
+  // LIGGGHTS' error->all loses messages longer than its own line buffer.
   double number(int i, const char *kw, double lo) const {
     const char *v = arg_[i];
     char *end = nullptr;
     const double x = std::strtod(v, &end);
-    if (end == v || *end != '\0' || !(x >= lo))
-      illegal(std::string("keyword '") + kw + "' value '" + v + "' (need a number >= " + std::to_string(lo) + ")");
+    if (end == v || *end != '\0' || !std::isfinite(x) || !(x >= lo)) {
+      char bound[64] = "";
+      if (std::isfinite(lo)) std::snprintf(bound, sizeof bound, " >= %g", lo);
+      illegal(std::string("keyword '") + kw + "' value '" + v + "' (need a finite number" + bound + ")");
+    }
     return x;
+  }
+  // A whole number >= lo (counts: steps, processes, nodes).
+  long long count(int i, const char *kw, long long lo) const {
+    const char *v = arg_[i];
+    char *end = nullptr;
+    const long long n = std::strtoll(v, &end, 10);
+    if (end == v || *end != '\0' || n < lo)
+      illegal(std::string("keyword '") + kw + "' value '" + v + "' (need a whole number >= " + std::to_string(lo) +
+              ")");
+    return n;
   }
   // One of two words (in the order the error message lists them); true for the second.
   bool second_of(int i, const char *kw, const char *first, const char *second) const {
@@ -69,7 +85,7 @@ int parse_stiffness(const Words &w, int i, InterfaceStiffness &k) {
   if (v == "contact") {
     w.need(i, 3, "interface_stiffness contact");
     k.law = InterfaceStiffness::Law::Contact;
-    k.kn = w.number(i + 2, "interface_stiffness contact KN", 1e-300);
+    k.kn = w.number(i + 2, "interface_stiffness contact KN", 1e-300);  // > 0
     k.kt = w.number(i + 3, "interface_stiffness contact KT", 0);
     return 3;
   }
@@ -105,7 +121,7 @@ ShellCoupleOptions parse_shell_couple_options(int narg, char **arg) {
     }
     if (kw == "meshes") {
       w.need(i, 1, "meshes");
-      const int n = static_cast<int>(w.number(i + 1, "meshes", 1));
+      const int n = static_cast<int>(w.count(i + 1, "meshes", 1));
       w.need(i, 1 + n, "meshes");
       for (int k = 0; k < n; ++k) o.mesh_ids.push_back(arg[i + 2 + k]);
       i += 2 + n;
@@ -118,8 +134,7 @@ ShellCoupleOptions parse_shell_couple_options(int narg, char **arg) {
       dspile::coupling::HeadMotion h;
       h.set = w.text(i + 1);
       h.dof = w.text(i + 2);
-      h.velocity = w.number(i + 4, "head velocity", -1e300);
-      if (!std::isfinite(h.velocity)) illegal("head velocity '" + w.text(i + 4) + "' (need a finite number)");
+      h.velocity = w.number(i + 4, "head velocity", -HUGE_VAL);
       o.heads.push_back(h);
       i += 5;
       continue;
@@ -142,9 +157,9 @@ ShellCoupleOptions parse_shell_couple_options(int narg, char **arg) {
     if (kw == "args") {
       o.spawn_args = split_words(arg[v]);
     } else if (kw == "nprocs") {
-      o.nprocs = static_cast<int>(w.number(v, "nprocs", 1));
+      o.nprocs = static_cast<int>(w.count(v, "nprocs", 1));
     } else if (kw == "every") {
-      o.every = static_cast<long long>(w.number(v, "every", 1));
+      o.every = static_cast<long long>(w.count(v, "every", 1));
     } else if (kw == "timeout") {
       o.timeout = w.number(v, "timeout", 1e-3);
     } else if (kw == "rebuild_fraction") {
@@ -153,9 +168,9 @@ ShellCoupleOptions parse_shell_couple_options(int narg, char **arg) {
     } else if (kw == "stl_prefix") {
       o.stl_prefix = arg[v];
     } else if (kw == "expect_nodes") {
-      o.expect_nodes = static_cast<long long>(w.number(v, "expect_nodes", 1));
+      o.expect_nodes = static_cast<long long>(w.count(v, "expect_nodes", 1));
     } else if (kw == "expect_elements") {
-      o.expect_elements = static_cast<long long>(w.number(v, "expect_elements", 1));
+      o.expect_elements = static_cast<long long>(w.count(v, "expect_elements", 1));
     } else if (kw == "average") {
       o.average = !w.second_of(v, "average", "yes", "no");
     } else {  // motion
