@@ -9,6 +9,7 @@ add_library(dspile_coupling STATIC
   mpi_transport.cpp
   inprocess_transport.cpp
   structure_server.cpp
+  structure_input.cpp
   dem_client.cpp
   launch.cpp
   stop_signals.cpp

@@ -18,6 +18,8 @@ Message DemClient::expect(MessageType type, const std::string &awaited, std::int
   return m;
 }
 
+void DemClient::send_input(const StructureInput &input) { t_->send(encode_structure_input(input)); }
+
 const ShellMesh &DemClient::handshake(const HandshakeRequest &req) {
   Message hello;
   hello.type = MessageType::Hello;

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "coupling_scheme.h"
+#include "structure_input.h"
 #include "structure_partner.h"
 #include "transport.h"
 
@@ -35,6 +36,8 @@ class DemClient {
  public:
   explicit DemClient(std::unique_ptr<Transport> transport) : t_(std::move(transport)) {}
 
+  // Sends the structure its input (structure_input.h): before the handshake, to a structure started without one.
+  void send_input(const StructureInput &input);
   // Hello -> Mesh -> MeshAck -> Ready. Refusing the mesh sends Abort(reason) to the partner, then throws.
   const ShellMesh &handshake(const HandshakeRequest &req);
 

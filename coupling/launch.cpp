@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <string>
 
+#include "mpi_transport.h"
+
 namespace dspile {
 namespace coupling {
 
@@ -13,6 +15,8 @@ namespace {
 
 constexpr int kIntercommTag = 4711;
 MPI_Comm g_dem_inter = MPI_COMM_NULL;
+MPI_Comm g_dem_local = MPI_COMM_WORLD;
+bool g_mpmd_ended = false;  // the MPMD session was shut down or aborted by fix shell/couple
 
 struct MpmdSplit {
   MPI_Comm local = MPI_COMM_WORLD;
@@ -55,10 +59,25 @@ MpmdSplit split_by_appnum(const char *who) {
 MPI_Comm dem_communicator() {
   const MpmdSplit s = split_by_appnum("lmp");
   g_dem_inter = s.inter;
+  g_dem_local = s.local;
   return s.local;
 }
 
 MPI_Comm mpmd_intercomm() { return g_dem_inter; }
+
+void mpmd_session_ended() { g_mpmd_ended = true; }
+
+void release_mpmd_partner() {
+  if (g_dem_inter == MPI_COMM_NULL || g_mpmd_ended) return;
+  g_mpmd_ended = true;
+  try {
+    IntercommTransport link(g_dem_inter, g_dem_local, 10.0, "structure partner");
+    link.send(make_abort("the DEM run (lmp) ended without shutting the coupling down: its input has no fix "
+                         "shell/couple partner mpmd, stopped before it, or stopped with an ERROR (see lmp's output)"));
+  } catch (const CouplingError &) {
+    // the partner is gone already: nothing to tell
+  }
+}
 
 namespace {
 // True if `command` names an executable file, directly (with a '/') or through PATH, as MPI_Comm_spawn would

@@ -23,6 +23,14 @@ MPI_Comm dem_communicator();
 
 // Intercommunicator to the structure application built by dem_communicator (MPI_COMM_NULL when not MPMD).
 MPI_Comm mpmd_intercomm();
+// fix shell/couple calls this when its MPMD session has ended, cleanly or by an Abort it sent.
+void mpmd_session_ended();
+// For lmp's MPI_Finalize (every way out of LIGGGHTS that finalizes: the end of the input, `quit`, error->all):
+// an MPMD structure whose session has not ended (the input had no fix shell/couple partner mpmd, stopped before
+// it, or stopped with an ERROR during it) is sent Abort with the reason. Open MPI's MPI_Finalize waits for every
+// process of the launch, so without it lmp and a partner that waits for its input or for the next message would
+// both hang. Called on every DEM rank; only rank 0 of `dem` sends, so it needs no other rank.
+void release_mpmd_partner();
 
 // Collective over `dem`: spawns `nprocs` copies of `command args...`; returns the intercommunicator, or
 // MPI_COMM_NULL and an explanation in *error.

@@ -22,6 +22,7 @@ const char *type_name(MessageType t) {
     case MessageType::StateBlob: return "StateBlob";
     case MessageType::RestoreState: return "RestoreState";
     case MessageType::StateRestored: return "StateRestored";
+    case MessageType::Input: return "Input";
   }
   return "unknown";
 }

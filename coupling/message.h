@@ -22,6 +22,9 @@
 //   DEM -> S  RestoreState  step, text/ints/reals = a StateBlob   S -> DEM  StateRestored  step
 //   Non-finite numbers (NaN, inf) in Forces or State are refused with Abort naming the node and the step.
 //   either    Abort      text = reason; the receiver stops with an error that quotes it.
+//   version 4, before Hello, only to a structure started without its own input (MPMD, a new run whose structure
+//   input the DEM side writes while it prepares the specimen; structure_input.h):
+//   DEM -> S  Input      ints {version, length of the options}, text = options, then the input file's text
 #ifndef DSPILE_COUPLING_MESSAGE_H
 #define DSPILE_COUPLING_MESSAGE_H
 
@@ -35,8 +38,8 @@
 namespace dspile {
 namespace coupling {
 
-// 2: SaveState / StateBlob / RestoreState; 3: the coupling scheme (motion law, heads) in Hello
-constexpr std::int64_t kProtocolVersion = 3;
+// 2: SaveState / StateBlob / RestoreState; 3: the coupling scheme (motion law, heads) in Hello; 4: Input
+constexpr std::int64_t kProtocolVersion = 4;
 constexpr std::int64_t kUnitsSI = 1;  // the only unit system: m, kg, s, N
 
 enum class MessageType : std::int64_t {
@@ -53,6 +56,7 @@ enum class MessageType : std::int64_t {
   StateBlob = 11,
   RestoreState = 12,
   StateRestored = 13,
+  Input = 14,
 };
 
 const char *type_name(MessageType t);

@@ -67,6 +67,10 @@ std::vector<Message> StructureServer::handle(const Message &m) {
   try {
     switch (phase_) {
       case Phase::AwaitHello: {
+        if (m.type == MessageType::Input)
+          return refuse("the DEM side sent the structure's input (fix shell/couple partner mpmd args \"-in FILE\"), "
+                        "but this structure was started with its own (-in FILE): start it as '-partner' alone, or "
+                        "give partner mpmd without args");
         if (m.type != MessageType::Hello)
           return refuse(std::string("expected Hello, got ") + type_name(m.type));
         if (m.ints.size() < 3) return refuse("malformed Hello message");

@@ -12,6 +12,14 @@
 #include "register_styles.h"
 #include "run_stop_request.h"
 
+// Every MPI_Finalize of this program, libliggghts' included (the end of the input, `quit`, error->all), passes
+// here first (the MPI profiling interface: the executable's definition comes before libmpi's): an MPMD partner
+// still waiting is told to stop (coupling/launch.h), else Open MPI's MPI_Finalize would wait for it for ever.
+extern "C" int MPI_Finalize() {
+  dspile::coupling::release_mpmd_partner();
+  return PMPI_Finalize();
+}
+
 int main(int argc, char **argv) {
   MPI_Init(&argc, &argv);
   // Line-buffered screen output: libliggghts' error->one() ends with MPI_Abort, which discards a fully

@@ -4,8 +4,8 @@
 # (shellfe is spawned on one more process) and draws the figures like the paper's Figures 7, 8 and 9.
 # Extra arguments go to lmp, e.g. `scripts/hload.sh -var N 2000 -var psd toyoura_psd_x36` (a quick look).
 # DSPILE_NP: DEM ranks (2); DSPILE_OUT: output folder (out/hload). `--resume` first: go on from the newest
-# checkpoint of a stopped run in that folder (doc/checkpoints.md); `--resume --mpmd`: the same with shellfe as the
-# second application of the mpirun instead of spawned (a cluster's fixed slots, doc/cluster.md).
+# checkpoint of a stopped run in that folder (doc/checkpoints.md). `--mpmd` (after `--resume`, if given): shellfe
+# as the second application of the mpirun instead of spawned (a cluster's fixed slots, doc/cluster.md).
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 source "$top/scripts/job_start.sh" hload
@@ -20,16 +20,15 @@ if [[ "${1:-}" == "--resume" ]]; then
   log="$out/log.resume_$step.liggghts"
   echo "resuming the horizontal loading test in $out from the checkpoint of step $step"
 fi
-# --mpmd (after --resume): shellfe on the checkpointed run's plates.in with its linear solver options (the
-# checkpoint's settings) and the restored partner's own output prefix, as include/hload_couple_mpmd.in prints
+# --mpmd: shellfe started beside lmp as `shellfe -partner`; fix shell/couple sends it plates.in and its options
+# once the run has written them (include/hload_couple.in), for a new run and a resumed one alike
 mpmd=()
-if [[ ${#resume[@]} -gt 0 && "${1:-}" == "--mpmd" ]]; then
+again=--resume   # how the stop message below says to go on
+if [[ "${1:-}" == "--mpmd" ]]; then
   shift
-  read -r -a opts <<< "$(awk '$1 == "shellfe_opts" {sub(/^shellfe_opts[ \t]+/, ""); print}' "$out/checkpoint/loading.settings")"
-  resume+=(-var partner mpmd)
-  mpmd=(: -np 1 "$top/build/shellfe/shellfe" -in "$out/plates.in" -partner "${opts[@]}"
-        -shell_output_prefix "$out/plates_from_$step")
-  echo "shellfe as the second application: ${mpmd[*]:1}"
+  again="--resume --mpmd"
+  mpmd=(-var partner mpmd : -np 1 "$top/build/shellfe/shellfe" -partner)
+  echo "shellfe as the second application of the mpirun: ${mpmd[*]:3}"
 fi
 cd "$top/inputs"
 # A run stopped by a signal (a batch system's time limit, Ctrl-C: doc/fix_checkpoint.md) has written a checkpoint
@@ -40,7 +39,7 @@ mpirun -np "$np" "$top/build/lmp" -in in.hload -var out "$out" -var shellfe "$to
 if (( status != 0 )); then
   if grep -q "^fix checkpoint: run stopped by" "$log" 2>/dev/null; then
     echo "the horizontal loading test stopped on a signal after a checkpoint; go on with:"
-    echo "  DSPILE_OUT=$out bash $top/scripts/main.sh --resume $*"
+    echo "  DSPILE_OUT=$out bash $top/scripts/main.sh $again $*"
   fi
   exit "$status"
 fi

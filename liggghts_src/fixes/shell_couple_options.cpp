@@ -155,7 +155,7 @@ ShellCoupleOptions parse_shell_couple_options(int narg, char **arg) {
     w.need(i, 1, kw.c_str());
     const int v = i + 1;
     if (kw == "args") {
-      o.spawn_args = split_words(arg[v]);
+      o.partner_args = split_words(arg[v]);
     } else if (kw == "nprocs") {
       o.nprocs = static_cast<int>(w.count(v, "nprocs", 1));
     } else if (kw == "every") {
@@ -179,8 +179,15 @@ ShellCoupleOptions parse_shell_couple_options(int narg, char **arg) {
     i += 2;
   }
   if (!have_partner) illegal("keyword 'partner' missing (spawn COMMAND, mpmd, inprocess NAME)");
-  if (o.mode != Mode::Spawn && (!o.spawn_args.empty() || o.nprocs != 1))
-    illegal("keywords 'args' and 'nprocs' need 'partner spawn'");
+  if (o.mode != Mode::Spawn && o.nprocs != 1) illegal("keyword 'nprocs' needs 'partner spawn'");
+  if (o.mode == Mode::InProcess && !o.partner_args.empty()) illegal("keyword 'args' needs 'partner spawn' or 'partner mpmd'");
+  if (o.mode == Mode::Mpmd && !o.partner_args.empty()) {
+    bool named = false;
+    for (std::size_t k = 0; k + 1 < o.partner_args.size(); ++k) named = named || o.partner_args[k] == "-in";
+    if (!named)
+      illegal("partner mpmd: args without '-in FILE' (the DEM side sends the structure that file and the other "
+              "words as its options; without args the structure is started with its own -in FILE)");
+  }
   return o;
 }
 

@@ -17,7 +17,8 @@ struct ShellCoupleOptions {
   enum class Mode { Spawn, Mpmd, InProcess };
   Mode mode = Mode::Spawn;
   std::string command;                  // spawn: executable; inprocess: partner name
-  std::vector<std::string> spawn_args;  // args "STRING", split at blanks
+  std::vector<std::string> partner_args;  // args "STRING", split at blanks: spawn: the command line; mpmd:
+                                        // -in FILE (sent to the partner with the other words as its options)
   int nprocs = 1;                       // spawned structure processes
   double timeout = 600.0;               // [s], longest wait for the partner
   long long every = 1;                  // DEM steps per exchange

@@ -26,7 +26,7 @@ std::unique_ptr<cpl::Transport> open_transport(MPI_Comm world, const ShellCouple
                                "launch (mpirun -np N lmp ... : -np M STRUCTURE ...)");
   } else {
     std::string why;
-    intercomm = cpl::spawn_structure(world, o.command, o.spawn_args, o.nprocs, &why);
+    intercomm = cpl::spawn_structure(world, o.command, o.partner_args, o.nprocs, &why);
     if (intercomm == MPI_COMM_NULL) throw std::runtime_error("Fix shell/couple: " + why);
     spawned = true;
   }
@@ -34,11 +34,34 @@ std::unique_ptr<cpl::Transport> open_transport(MPI_Comm world, const ShellCouple
 }
 }  // namespace
 
-ShellCouplePartner::ShellCouplePartner(MPI_Comm world, const ShellCoupleOptions &o) : mode_(o.mode) {
+ShellCouplePartner::ShellCouplePartner(MPI_Comm world, const ShellCoupleOptions &o) : world_(world), mode_(o.mode) {
   client_.reset(new cpl::DemClient(open_transport(world, o, intercomm_, spawned_)));
 }
 
+void ShellCouplePartner::send_structure_input(const ShellCoupleOptions &o) {
+  cpl::StructureInput in = cpl::structure_input_from_args(o.partner_args);
+  // The file is written by the DEM input on rank 0 (print ... file) and read there only; the outcome is shared so
+  // that every rank throws the same error.
+  int rank = 0;
+  MPI_Comm_rank(world_, &rank);
+  std::string why;
+  if (rank == 0) {
+    try {
+      cpl::read_structure_input(in);
+    } catch (const cpl::CouplingError &e) {
+      why = e.what();
+    }
+  }
+  int len = static_cast<int>(why.size());
+  MPI_Bcast(&len, 1, MPI_INT, 0, world_);
+  why.resize(len);
+  if (len > 0) MPI_Bcast(&why[0], len, MPI_CHAR, 0, world_);
+  if (!why.empty()) throw cpl::CouplingError(why);
+  client_->send_input(in);  // rank 0 sends; the others hold no text and send nothing
+}
+
 void ShellCouplePartner::handshake(const ShellCoupleOptions &o, double dt) {
+  if (mode_ == Mode::Mpmd && !o.partner_args.empty()) send_structure_input(o);
   cpl::HandshakeRequest req;
   req.interval_steps = o.every;
   req.dt = dt;
@@ -55,6 +78,7 @@ void ShellCouplePartner::close(long long step, FILE *warn) {
   } catch (const std::exception &e) {
     if (warn) fprintf(warn, "WARNING: fix shell/couple: shutdown: %s\n", e.what());
   }
+  if (mode_ == Mode::Mpmd) cpl::mpmd_session_ended();
   if (spawned_ && intercomm_ != MPI_COMM_NULL) MPI_Comm_disconnect(&intercomm_);
   intercomm_ = MPI_COMM_NULL;
 }

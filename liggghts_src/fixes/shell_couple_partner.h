@@ -20,6 +20,7 @@ class ShellCouplePartner {
   // for the user.
   ShellCouplePartner(MPI_Comm world, const ShellCoupleOptions &options);
   // The protocol handshake (the FE mesh is then client().mesh()); a refusal throws dspile::coupling::CouplingError.
+  // partner mpmd with args: first sends the structure the input file that args names (read on rank 0).
   void handshake(const ShellCoupleOptions &options, double dt);
   // Shuts the session down at `step` (a failure is only a warning on `warn`), then disconnects a spawned partner.
   void close(long long step, FILE *warn);
@@ -30,6 +31,9 @@ class ShellCouplePartner {
   const char *description() const;
 
  private:
+  void send_structure_input(const ShellCoupleOptions &options);
+
+  MPI_Comm world_;
   ShellCoupleOptions::Mode mode_;
   MPI_Comm intercomm_ = MPI_COMM_NULL;
   bool spawned_ = false;

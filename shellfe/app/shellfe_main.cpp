@@ -1,6 +1,8 @@
 // shellfe: command-line driver of the shell solver.
 //   usage: [mpirun -np N] shellfe INPUT [PETSc options]            standalone: static ramp or dynamic analysis
 //          shellfe -in INPUT -partner [PETSc options]             structure partner of fix shell/couple
+//          shellfe -partner [PETSc options]                       MPMD partner that receives its input (and more
+//                                                                 options) from fix shell/couple's args
 // Standalone it reads the keyword input (doc/shellfe.md), runs the static ramp or the dynamic analysis and writes
 // VTK/CSV output. In partner mode (spawned by `fix shell/couple partner spawn`, or the second application of an
 // MPMD launch) it connects to the DEM side, runs PETSc on its own ranks only and answers the coupling protocol
@@ -20,6 +22,7 @@
 #include "launch.h"
 #include "shellfe_partner.h"
 #include "stop_signals.h"
+#include "structure_input.h"
 #include "structure_server.h"
 
 // Constrained and tied node sets, in input order (the columns of the reaction CSV).
@@ -143,7 +146,8 @@ class WritingPartner : public shellfe::ShellfePartner {
 };
 
 // Partner mode: the coupled run. Returns the exit status (0: the DEM side shut the session down cleanly).
-static int run_partner(const char *path, MPI_Comm local, MPI_Comm inter) {
+// The input is the file `path`, or (path == nullptr) the one the DEM side sent.
+static int run_partner(const char *path, const dspile::coupling::StructureInput &sent, MPI_Comm local, MPI_Comm inter) {
   int rank;
   MPI_Comm_rank(local, &rank);
   // The DEM side bounds its own waits (fix shell/couple timeout); this bound only ends an orphaned partner.
@@ -152,7 +156,7 @@ static int run_partner(const char *path, MPI_Comm local, MPI_Comm inter) {
   shellfe::Problem p;
   shellfe::PartnerSpec spec;
   try {
-    p = shellfe::read_input(path);
+    p = path ? shellfe::read_input(path) : shellfe::parse_input(sent.text, sent.origin);
     // -shell_output_prefix P replaces the input's `output` prefix: a partner restored from a checkpoint
     // (inputs/include/hload_resume.in) starts a new series and must not overwrite the first run's files
     char prefix[PETSC_MAX_PATH_LEN];
@@ -202,14 +206,28 @@ static int main_partner(int argc, char **argv, const char *in) {
   dspile::coupling::StructureConnection c = dspile::coupling::structure_connect();
   int rank;
   MPI_Comm_rank(c.local, &rank);
-  if (c.inter == MPI_COMM_NULL || in == nullptr) {
+  if (c.inter == MPI_COMM_NULL || (in == nullptr && c.spawned)) {
     if (rank == 0)
       std::fprintf(stderr, "ERROR: shellfe: %s\n",
-                   in == nullptr ? "-partner needs '-in INPUT' (usage: shellfe -in INPUT -partner [PETSc options])"
-                                 : "-partner: not started by a DEM application (neither spawned by fix shell/couple "
-                                   "nor part of an MPMD launch)");
+                   c.inter != MPI_COMM_NULL
+                       ? "-partner needs '-in INPUT' when spawned (usage: shellfe -in INPUT -partner [PETSc options])"
+                       : "-partner: not started by a DEM application (neither spawned by fix shell/couple "
+                         "nor part of an MPMD launch)");
     MPI_Finalize();
     return 1;
+  }
+  // MPMD without -in: the DEM side sends the input once it has written it (fix shell/couple partner mpmd args).
+  dspile::coupling::StructureInput sent;
+  if (in == nullptr) {
+    try {
+      sent = dspile::coupling::receive_structure_input(c.inter, c.local);
+    } catch (const std::exception &e) {
+      if (rank == 0) std::fprintf(stderr, "ERROR: shellfe partner: %s\n", e.what());
+      MPI_Comm_free(&c.inter);
+      MPI_Comm_free(&c.local);
+      MPI_Finalize();
+      return 1;
+    }
   }
   PETSC_COMM_WORLD = c.local;  // MPMD: PETSc on the structure's ranks only (must precede PetscInitialize)
   PetscErrorCode ierr = PetscInitialize(&argc, &argv, NULL, "shellfe -in INPUT -partner [PETSc options]\n");
@@ -219,8 +237,10 @@ static int main_partner(int argc, char **argv, const char *in) {
   }
   // The DEM side decides when a coupled run ends (coupling/stop_signals.h): on a batch system's SIGTERM its
   // checkpoint asks this partner for its state, then shuts it down. PETSc's handler would abort the job instead.
+  // the options sent with the input come after the command line's, so they win where both name one
+  if (in == nullptr && PetscOptionsInsertString(NULL, sent.options.c_str()) != 0) MPI_Abort(MPI_COMM_WORLD, 1);
   dspile::coupling::ignore_stop_signals();
-  const int rc = run_partner(in, c.local, c.inter);
+  const int rc = run_partner(in, sent, c.local, c.inter);
   dspile::coupling::default_stop_signals();  // served and written: nothing left to protect
   PetscFinalize();
   if (rc == 0 && c.spawned) MPI_Comm_disconnect(&c.inter);

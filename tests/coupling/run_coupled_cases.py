@@ -5,6 +5,10 @@ Cases:
                   launch give bit-identical thermo output and identical forces seen by the structure; the sent force
                   balances the grains' weight; 1 DEM rank agrees with 2 within 1 % of the weight.
   spawn_full      lmp takes every core and the spawned partner still gets placed (no oversubscription setting).
+  no_session      MPMD, the DEM input ends without a fix shell/couple: the waiting structure (the mock waiting for
+                  Hello; shellfe -partner without -in waiting for its input) is told so and stops with an ERROR
+                  naming the reason; nothing hangs. A structure started with its own input that is sent one
+                  refuses it at the handshake.
   mesh_refused    the input expects another node count: both sides stop at the handshake with an ERROR naming it.
   stale_stl       the mesh fix reads a contact-face file of another mesh: refused before the first step.
   partner_abort   the structure aborts at step 20: the DEM side's ERROR quotes the reason and the step.
@@ -25,7 +29,7 @@ import shlex
 
 import pytest
 
-from dspile_checks import (LMP, MPIEXEC, SMALL_CONTACT_MODEL, SMALL_INPUT_HEAD, need, option, run as run_guarded,
+from dspile_checks import (LMP, MPIEXEC, SHELLFE, SMALL_CONTACT_MODEL, SMALL_INPUT_HEAD, need, option, run as run_guarded,
                           thermo_lines)
 PLATE = '--plate base 0.002 0.002 -0.0005 0.016 0 0 0 0.016 0 4 4 0.001 1'
 GUARD = 120.0  # [s] a run that does not end by then hangs
@@ -198,6 +202,37 @@ def expect_error(name, d, cmd, words, partner_words=()):
     assert ok, f'{name}: exit {rc} after {t:.1f} s; ERROR lines: {errs}\n' + out[-1200:]
     print(f'{name} ({t:.1f} s) ' + ' || '.join(e.strip() for e in errs[:2]))
     return rc, out, t
+
+
+NO_SESSION = SMALL_INPUT_HEAD + """region box block 0 0.02 0 0.02 -0.005 0.02 units box
+create_box 2 box
+"""
+
+
+@pytest.mark.parametrize('structure,ending', [('mock', 'end'), ('shellfe', 'end'), ('shellfe', 'error')])
+def test_mpmd_partner_told_when_no_session(mock, work, structure, ending):
+    # lmp's MPI_Finalize tells an MPMD partner that never got a session to stop (coupling/launch.h): Open MPI's
+    # MPI_Finalize waits for every process of the launch, and the partner waits for Hello (the mock, an hour) or,
+    # started without -in, for its input (shellfe, no time bound). The DEM input ends normally, or with an ERROR
+    # of LIGGGHTS (error->all finalizes too).
+    c = case_dir(work, f'no_session_{structure}_{ending}')
+    inp = os.path.join(c, 'in.case')
+    open(inp, 'w').write(NO_SESSION + ('fix bad all no/such/style\n' if ending == 'error' else ''))
+    second = [mock] + shlex.split(MOCK_ARGS) if structure == 'mock' else [need(SHELLFE, 'DSPILE_SHELLFE'), '-partner']
+    words = ['ended without shutting the coupling down', 'no fix shell/couple partner mpmd']
+    _, out, _ = expect_error('no_session', c, MPIEXEC + ['-np', '1', LMP, '-in', inp, ':', '-np', '1'] + second, words)
+    if ending == 'error':
+        assert 'Invalid fix style' in out, 'the DEM side\'s own ERROR is not in the output:\n' + out[-1200:]
+
+
+def test_mpmd_input_sent_to_a_structure_with_its_own(mock, work):
+    # partner mpmd args "-in FILE" sends the structure its input; a structure started with its own refuses it at
+    # the handshake, and both sides say so
+    c = case_dir(work, 'input_twice')
+    open(os.path.join(c, 'plates.in'), 'w').write('# sent, never read\n')
+    inp = write_input(c, 'in.case', 'partner mpmd args "-in plates.in"', steps=0)
+    expect_error('input_twice', c, MPIEXEC + ['-np', '1', LMP, '-in', inp, ':', '-np', '1', mock] +
+                 shlex.split(MOCK_ARGS), ['handshake failed', "sent the structure's input", 'started with its own'])
 
 
 def test_mesh_refused(mock, work):

@@ -28,8 +28,9 @@ Checks:
     run boundary and the rank count together move it (the sum of the two largest differences); resumed on 1 rank
     from the 2-rank run's checkpoint: the same, against `ranks2`;
   * resumed under MPMD: the same steps, rows up to S identical, after S within the run boundary's difference; its
-    particle snapshots (text dumps there) become .vtp files with the dumps' positions and radii; a new run with
-    partner mpmd is refused before the preparation;
+    particle snapshots (text dumps there) become .vtp files with the dumps' positions and radii;
+  * a new run under MPMD (shellfe -partner receives plates.in from fix shell/couple after the preparation) has every
+    row of the uninterrupted spawned run, to all digits;
   * the restored partner writes its own plate series (plates_from_S.pvd) and the first series stays;
   * bad input: a resume with another setting (fric) is refused naming the variable, its value and the
     checkpoint's; resume_point.py on a folder without checkpoints stops with a message; a resume with plates
@@ -250,16 +251,13 @@ def test_resumed_on_1_rank_from_a_2_rank_checkpoint(size, top, ranks2, d_boundar
 @pytest.fixture(scope='module')
 def on_mpmd(size, killed, step):
     """spawned -> MPMD: the same checkpoint resumed with shellfe as the second application of the mpirun (in.hload
-    -var partner mpmd), started the way include/hload_couple_mpmd.in prints: the checkpointed run's plates.in, its
-    shellfe_opts (from the checkpoint's settings) and the restored partner's own output prefix; its loads"""
+    -var partner mpmd), started as `shellfe -partner`: fix shell/couple sends it the checkpointed run's plates.in
+    and its options (the checkpoint's shellfe_opts, the restored partner's output prefix); its loads"""
     n, d_end, ck = size
     out = killed[2]
     subprocess.run([sys.executable, RESUME_POINT, out], capture_output=True, text=True)
-    settings = open(os.path.join(out, 'checkpoint', 'loading.settings')).read().splitlines()
-    opts = next(l.split(None, 1)[1] for l in settings if l.startswith('shellfe_opts '))
     cmd = hload_cmd(out, n, d_end, *ck, '-var', 'resume', str(step), '-var', 'partner', 'mpmd') + \
-        [':', '-np', '1', SHELLFE, '-in', os.path.join(out, 'plates.in'), '-partner'] + opts.split() + \
-        ['-shell_output_prefix', os.path.join(out, f'plates_from_{step}')]
+        [':', '-np', '1', SHELLFE, '-partner']
     rc, text, secs = run(cmd, out, GUARD)
     print(f'resumed under MPMD: {secs:.1f} s')
     assert rc == 0, f'the checkpoint of a spawned run does not resume under MPMD (exit {rc}):\n' + text[-2500:]
@@ -309,13 +307,21 @@ def test_mpmd_snapshots_become_vtp(killed, on_mpmd):
         f'{dumps[-1]}: {len(pts)} points and {len(radius)} radii for {n} atoms, largest position difference {worst}'
 
 
-def test_new_run_under_mpmd_refused(size, top):
-    # a new run cannot start its partner under MPMD (plates.in is written after the preparation): refused at once
+def test_new_run_under_mpmd(size, top, whole):
+    # a new run with shellfe as the second application (`shellfe -partner`, waiting through the preparation for
+    # the plates.in that fix shell/couple sends): the same computation as the spawned run, so every row of
+    # load_displacement.csv is the uninterrupted spawned run's to all digits
     n, d_end, ck = size
-    out, rc, text = run_hload('mpmd_new', top, n, d_end, '-var', 'partner', 'mpmd', guard=120)
-    log, errors = run_log(out, text)
-    assert rc not in (0, None) and any('variable partner = mpmd with resume 0' in l for l in errors) and \
-        'Setting up run' not in log, f'a new run with partner mpmd was not refused before the preparation: {errors}'
+    out = os.path.join(top, 'mpmd_new')
+    os.makedirs(out)
+    cmd = hload_cmd(out, n, d_end, *ck, '-var', 'partner', 'mpmd') + [':', '-np', '1', SHELLFE, '-partner']
+    rc, text, secs = run(cmd, out, GUARD)
+    print(f'new run under MPMD: {secs:.1f} s')
+    assert rc == 0, f'a new run under MPMD did not end cleanly (exit {rc}):\n' + text[-2500:]
+    lm, lw = hload_loads(out), whole[1]
+    differ = [s for s in lw if lm.get(s) != lw[s]]
+    assert hload_steps(out) == hload_steps(whole[0]) and not differ, \
+        f'new run under MPMD: steps {hload_steps(out)[:3]}..., rows differing from the spawned run at {differ[:5]}'
 
 
 def test_restored_partner_writes_its_own_plate_series(killed, step, resumed):
