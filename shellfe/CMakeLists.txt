@@ -11,6 +11,7 @@ add_library(shellfe_lib STATIC
   src/loads.cpp
   src/assembly.cpp
   src/linear_solver.cpp
+  src/mumps_checks.cpp
   src/nonlinear_driver.cpp
   src/snes_driver.cpp
   src/dynamic_driver.cpp

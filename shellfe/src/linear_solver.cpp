@@ -1,5 +1,6 @@
 // shellfe::Solver, linear solve: one KSP solve of the assembled operator (options prefix shell_), with the checks
-// that turn a singular or inaccurate solve into shellfe::Error (MUMPS null pivots, KSP reason, true residual); the
+// that turn a singular or inaccurate solve into shellfe::Error (MUMPS null pivots and errors, KSP reason, true
+// residual); the
 // SNES driver (snes_driver.cpp) runs the same checks after each of its KSP solves.
 #include <cmath>
 
@@ -8,10 +9,10 @@
 namespace shellfe {
 
 PetscErrorCode Solver::linear_solve_measures(KSP ksp, Vec b, Vec x, KSPConvergedReason *reason, double *relres,
-                                             PetscInt *null_pivots) {
+                                             FactorStatus *factor) {
   PetscFunctionBeginUser;
   PetscCall(KSPGetConvergedReason(ksp, reason));
-  *null_pivots = 0;
+  *factor = FactorStatus();
   {
     PC pc;
     PetscBool is_lu, is_chol;
@@ -24,7 +25,10 @@ PetscErrorCode Solver::linear_solve_measures(KSP ksp, Vec b, Vec x, KSPConverged
       if (type && std::string(type) == MATSOLVERMUMPS) {
         Mat F;
         PetscCall(PCFactorGetMatrix(pc, &F));
-        PetscCall(MatMumpsGetInfog(F, 28, null_pivots));  // INFOG(28): null pivots found (ICNTL(24) = 1)
+        factor->mumps = true;
+        PetscCall(MatMumpsGetInfog(F, 28, &factor->null_pivots));  // INFOG(28): null pivots found (ICNTL(24) = 1)
+        PetscCall(MatMumpsGetInfog(F, 1, &factor->infog1));        // < 0: the analysis or factorisation failed
+        PetscCall(MatMumpsGetInfog(F, 2, &factor->infog2));
       }
     }
   }
@@ -43,11 +47,15 @@ PetscErrorCode Solver::linear_solve_measures(KSP ksp, Vec b, Vec x, KSPConverged
   PetscFunctionReturn(0);
 }
 
-std::string Solver::linear_solve_failure(KSPConvergedReason reason, double relres, PetscInt null_pivots, bool finite) {
+std::string Solver::linear_solve_failure(KSPConvergedReason reason, double relres, const FactorStatus &factor,
+                                         bool finite) {
   const std::string rs = KSPConvergedReasons[reason];
-  if (null_pivots > 0)
-    return "singular stiffness: the direct solver found " + std::to_string((int)null_pivots) +
+  if (factor.null_pivots > 0)
+    return "singular stiffness: the direct solver found " + std::to_string((int)factor.null_pivots) +
            " null pivot(s); the structure is not supported against all rigid-body motions (missing supports?)";
+  // a MUMPS failure names its error code: not every failed factorisation is a singular matrix
+  if (reason == KSP_DIVERGED_PC_FAILED && factor.mumps && factor.infog1 < 0)
+    return "linear solver failed: KSP reason " + rs + ", " + detail::mumps_error_text(factor.infog1, factor.infog2);
   if (reason < 0)
     return "linear solver failed: KSP reason " + rs +
            (reason == KSP_DIVERGED_PC_FAILED ? " (factorization failed: singular system / missing supports?)" : "");
@@ -58,15 +66,16 @@ std::string Solver::linear_solve_failure(KSPConvergedReason reason, double relre
 }
 
 PetscErrorCode Solver::petsc_solve(const std::vector<double> &rhs, std::vector<double> &dx, KSPConvergedReason *reason,
-                                   double *relres, PetscInt *null_pivots) {
+                                   double *relres, FactorStatus *factor) {
   PetscScalar *b;
   const PetscScalar *xa;
   PetscFunctionBeginUser;
   PetscCall(VecGetArray(b_, &b));
   for (int d = 6 * node_begin_; d < 6 * node_end_; ++d) b[d - 6 * node_begin_] = rhs[d];
   PetscCall(VecRestoreArray(b_, &b));
+  detail::set_mumps_null_pivot_threshold(ksp_, null_pivot_cntl3_);
   PetscCall(KSPSolve(ksp_, b_, x_sol_));
-  PetscCall(linear_solve_measures(ksp_, b_, x_sol_, reason, relres, null_pivots));
+  PetscCall(linear_solve_measures(ksp_, b_, x_sol_, reason, relres, factor));
   PetscCall(VecScatterBegin(scatter_, x_sol_, x_all_, INSERT_VALUES, SCATTER_FORWARD));
   PetscCall(VecScatterEnd(scatter_, x_sol_, x_all_, INSERT_VALUES, SCATTER_FORWARD));
   PetscCall(VecGetArrayRead(x_all_, &xa));
@@ -78,11 +87,11 @@ PetscErrorCode Solver::petsc_solve(const std::vector<double> &rhs, std::vector<d
 std::string Solver::linear_solve(const std::vector<double> &rhs, std::vector<double> &dx) {
   KSPConvergedReason reason;
   double relres = 0;
-  PetscInt null_pivots = 0;
-  detail::petsc_check(petsc_solve(rhs, dx, &reason, &relres, &null_pivots), "linear solve");
+  FactorStatus factor;
+  detail::petsc_check(petsc_solve(rhs, dx, &reason, &relres, &factor), "linear solve");
   bool finite = true;
   for (double v : dx) finite = finite && std::isfinite(v);
-  const std::string failure = linear_solve_failure(reason, relres, null_pivots, finite);
+  const std::string failure = linear_solve_failure(reason, relres, factor, finite);
   if (!failure.empty()) throw Error(failure);
   return KSPConvergedReasons[reason];
 }

@@ -236,12 +236,12 @@ struct SnesCallbacks {
     Solver::SnesContext &c = *s.snes_ctx_;
     KSPConvergedReason reason;
     double relres;
-    PetscInt null_pivots;
+    Solver::FactorStatus factor;
     PetscReal xn;
     PetscFunctionBeginUser;
-    PetscCall(Solver::linear_solve_measures(ksp, b, x, &reason, &relres, &null_pivots));
+    PetscCall(Solver::linear_solve_measures(ksp, b, x, &reason, &relres, &factor));
     PetscCall(VecNorm(x, NORM_INFINITY, &xn));
-    const std::string failure = Solver::linear_solve_failure(reason, relres, null_pivots, std::isfinite(xn));
+    const std::string failure = Solver::linear_solve_failure(reason, relres, factor, std::isfinite(xn));
     if (!failure.empty() && c.linear_failure.empty()) c.linear_failure = failure;
     c.ksp_reason = KSPConvergedReasons[reason];
     PetscFunctionReturn(0);
@@ -301,6 +301,12 @@ SolveInfo Solver::snes_newton(const std::vector<double> &fe, const std::vector<d
   auto run = [&]() -> PetscErrorCode {
     PetscFunctionBeginUser;
     PetscCall(VecSet(snes_x_, 0.0));
+    {  // the SNES's own KSP factorises A_ too: the same MUMPS null-pivot threshold (set before its factorisation)
+      KSP ksp;
+      PetscCall(SNESGetKSP(snes_, &ksp));
+      PetscCall(KSPSetOperators(ksp, A_, A_));
+      detail::set_mumps_null_pivot_threshold(ksp, null_pivot_cntl3_);
+    }
     PetscCall(SNESSolve(snes_, NULL, snes_x_));
     PetscCall(SNESGetConvergedReason(snes_, &reason));
     PetscCall(SNESGetIterationNumber(snes_, &its));

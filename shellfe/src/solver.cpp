@@ -81,6 +81,11 @@ Solver::Solver(const Problem &problem, MPI_Comm comm) : problem_(problem), comm_
   double dsum = 0;
   for (const auto &e : elems_) dsum += e.linear_stiffness().diagonal().cwiseAbs().sum();
   row_scale_ = elems_.empty() ? 1.0 : dsum / (24.0 * elems_.size());
+  // the null-pivot threshold scales with the bending-to-membrane ratio (t / h)^2 of the coarsest element
+  double h_max = 0;
+  for (const auto &q : problem_.mesh.quads)
+    for (int a = 0; a < 4; ++a) h_max = std::max(h_max, (X_[q[(a + 1) % 4]] - X_[q[a]]).norm());
+  null_pivot_cntl3_ = detail::mumps_null_pivot_threshold(problem_.section.thickness, h_max);
   v_.assign(ndof_, 0.0);
   a_.assign(ndof_, 0.0);
   reaction_full_.assign(ndof_, 0.0);
@@ -175,6 +180,7 @@ void Solver::setup_petsc() {
     PetscCall(KSPCreate(comm_, &ksp_));
     PetscCall(KSPSetOptionsPrefix(ksp_, "shell_"));
     PetscCall(KSPSetFromOptions(ksp_));
+    detail::check_mumps_ordering(ksp_);
     PetscBool monitor = PETSC_FALSE;
     PetscCall(PetscOptionsHasName(NULL, "shell_", "-monitor", &monitor));
     verbose_ = monitor;

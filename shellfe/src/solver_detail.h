@@ -23,6 +23,16 @@ inline double norm2(const std::vector<double> &v) {
   return std::sqrt(s);
 }
 
+// MUMPS (mumps_checks.cpp): the meaning of a MUMPS error code INFOG(1) < 0 (with INFOG(2)) for the failure
+// message, the refusal (shellfe::Error) of a PETSc ordering option with MUMPS as the factorisation package, and the
+// null-pivot threshold.
+std::string mumps_error_text(PetscInt infog1, PetscInt infog2);
+void check_mumps_ordering(KSP ksp);
+// The MUMPS null-pivot threshold CNTL(3) for shells of thickness t whose largest element side is h_max, and its
+// setting on the factor of a KSP with operators (unless -shell_mat_mumps_cntl_3 is given; not MUMPS: nothing).
+double mumps_null_pivot_threshold(double thickness, double h_max);
+void set_mumps_null_pivot_threshold(KSP ksp, double cntl3);
+
 // Events for -log_view (bench/fe_exchange): the element loop for the internal force alone and for the tangent with
 // its assembly; the factorisation and the solves are PETSc's own events (MatLUFactorNum, MatSolve). Registered
 // once by the first Solver (solver.cpp), used by the assembly (assembly.cpp).

@@ -33,6 +33,8 @@ dspile_add_bad_input_test(NAME shellfe_bad_input TABLE ${CMAKE_CURRENT_SOURCE_DI
   COMMAND $<TARGET_FILE:shellfe> {input} LABELS shellfe quick)
 shellfe_add_gtest(NAME shellfe_api SOURCES test_api.cpp LABELS quick)
 shellfe_add_gtest(NAME shellfe_support_springs SOURCES test_support_springs.cpp LABELS quick)
+# the default direct solver (MUMPS, null-pivot detection) on fine plates; its own process: the defaults are tested
+shellfe_add_gtest(NAME shellfe_mumps_default SOURCES test_mumps_default.cpp LABELS quick)
 dspile_add_bad_input_test(NAME shellfe_bad_input_np2 TABLE ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_parallel.table
   COMMAND ${DSPILE_MPIEXEC} -np 2 $<TARGET_FILE:shellfe> {input}
   PROCESSORS 2 LABELS shellfe quick)

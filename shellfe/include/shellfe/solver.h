@@ -157,13 +157,20 @@ class Solver {
                         const std::vector<double> &pv1, int depth);
   void update(const std::vector<double> &dx);
   std::string linear_solve(const std::vector<double> &rhs, std::vector<double> &dx);
-  // The checks after a KSP solve of both drivers: KSP reason, MUMPS null pivots, true relative residual; and the
-  // message of a failed check (empty: the solve is fine).
+  // What the direct solver reports after a factorisation: MUMPS's null pivots (INFOG(28), ICNTL(24) = 1) and its
+  // error code (INFOG(1) < 0, with INFOG(2)) when the analysis or factorisation failed.
+  struct FactorStatus {
+    bool mumps = false;
+    PetscInt null_pivots = 0, infog1 = 0, infog2 = 0;
+  };
+  // The checks after a KSP solve of both drivers: KSP reason, MUMPS null pivots and errors, true relative residual;
+  // and the message of a failed check (empty: the solve is fine).
   static PetscErrorCode linear_solve_measures(KSP ksp, Vec b, Vec x, KSPConvergedReason *reason, double *relres,
-                                              PetscInt *null_pivots);
-  static std::string linear_solve_failure(KSPConvergedReason reason, double relres, PetscInt null_pivots, bool finite);
+                                              FactorStatus *factor);
+  static std::string linear_solve_failure(KSPConvergedReason reason, double relres, const FactorStatus &factor,
+                                          bool finite);
   PetscErrorCode petsc_solve(const std::vector<double> &rhs, std::vector<double> &dx, KSPConvergedReason *reason,
-                             double *relres, PetscInt *null_pivots);
+                             double *relres, FactorStatus *factor);
   void check_comm_consistency(double v) const;
 
   Problem problem_;
@@ -227,6 +234,8 @@ class Solver {
   std::unique_ptr<SnesContext> snes_ctx_;
   bool verbose_ = false;
   double row_scale_ = 1;  // diagonal of the constraint rows (mean element stiffness diagonal)
+  // MUMPS null-pivot threshold CNTL(3), relative to the norm of MUMPS's scaled matrix (mumps_checks.cpp)
+  double null_pivot_cntl3_ = 0;
 };
 
 }  // namespace shellfe
