@@ -12,25 +12,26 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 top=$(cd "$here/.." && pwd)
 source "$top/scripts/env.sh"
+source "$here/lib/hload_run.sh"
 N=${1:-2000}; d_end=${2:-0.003}; np=${3:-2}; meshes=${4:-6x20 10x30 20x60 40x120}
 work=$(mktemp -d)
 run() {  # name plates div_w div_h [more lmp arguments]
-  local out="$work/$1"; mkdir -p "$out"
-  (cd "$top/inputs" && mpirun -np "$np" "$top/build/lmp" -in in.hload -var out "$out" -var plates "$2" \
-     -var N "$N" -var psd toyoura_psd_x36 -var d_end "$d_end" -var n_vtk 1 -var n_out 20 \
-     -var div_w "$3" -var div_h "$4" -var shellfe "$top/build/shellfe/shellfe" -log "$out/log.liggghts" \
-     "${@:5}" > "$out/stdout" 2>&1) || echo "run $1 failed: $(grep -m1 ERROR "$out/stdout")"
+  hload_run "$work/$1" "$np" "$top/build" "$N" "$d_end" -var plates "$2" -var div_w "$3" -var div_h "$4" "${@:5}" ||
+    echo "run $1 failed: $(grep -m1 ERROR "$work/$1/stdout")"
 }
-loop_time() { grep "^Loop time" "$1" | tail -1 | awk '{print $4}'; }
-steps_of() { grep "^Loop time" "$1" | tail -1 | awk '{print $9}'; }
+loop_time() { hload_loop_time "$1"; }
+steps_of() { hload_loop_steps "$1"; }
 run rigid rigid 6 20
 t_rigid=$(loop_time "$work/rigid/log.liggghts"); steps=$(steps_of "$work/rigid/log.liggghts")
 rows="| rigid meshes | - | $t_rigid | $(python3 -c "print(f'{$N*$steps/$t_rigid:.4g}')") | 1 | - | - |"$'\n'
 # Fine meshes: a particle then has hundreds of triangles within reach, more than in.hload's neighbour `one` (200)
-# allows ("mesh neighbor list overflow"). Every mesh uses in.hload's own linear solver (PETSc LU, RCM ordering):
-# shellfe's MUMPS, which this script used from 1200 elements per plate on, stops there with "factorization failed:
-# singular system" in the coupled run (its null-pivot detection, ICNTL(24); the same on commit cf1647f's binaries,
-# 2026-12-21), while PETSc's LU solves it.
+# allows ("mesh neighbor list overflow"). Every mesh uses in.hload's own linear solver (PETSc LU, RCM ordering).
+# From 1200 elements per plate on this script once used shellfe's default MUMPS with
+# -shell_pc_factor_mat_ordering_type nd, and that run stopped with "factorization failed: singular system": not a
+# singular matrix nor the null-pivot detection, but MUMPS rejecting the PETSc ordering it was handed (INFOG(1) = -4,
+# doc/shellfe.md "Linear solver"), which shellfe now refuses with a message. shellfe's defaults (MUMPS, its own
+# ordering) ran the coupled 20x60 case to 3 mm (1 DEM rank, FE solve 157-252 ms per exchange, 2026-12-21; PETSc
+# LU at 2 DEM ranks: 233 ms); not measured here against PETSc LU in one sitting, so the solver stays in.hload's.
 for mesh in $meshes; do
   w=${mesh%x*}; h=${mesh#*x}
   name="shell_${w}x${h}"
@@ -44,8 +45,8 @@ for mesh in $meshes; do
     rows+="| coupled to shellfe | $((w * h)) | failed: $(grep -m1 -o 'ERROR.*' "$work/$name/stdout" | cut -c1-120) | | | | |"$'\n'
     continue
   fi
-  wait_ms=$(grep -o "partner wait [0-9.]* s ([0-9.]* ms" "$work/$name/stdout" | tail -1 | awk '{print $5}' | tr -d '(' || true)
-  fe_ms=$(grep -o "FE solves [0-9.]* s ([0-9.]* ms" "$work/$name/stdout" | tail -1 | awk '{print $5}' | tr -d '(' || true)
+  wait_ms=$(hload_partner_wait_ms "$work/$name/stdout")
+  fe_ms=$(hload_fe_solve_ms "$work/$name/stdout")
   rows+="| coupled to shellfe | $((w * h)) | $t | $(python3 -c "print(f'{$N*$steps/$t:.4g}')") | $(python3 -c "print(f'{$t_rigid/$t:.3f}')") | ${wait_ms:-?} | ${fe_ms:-?} |"$'\n'
 done
 machine="$(uname -n), ${DSPILE_CORES:-$(nproc)} cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"

@@ -16,6 +16,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 top=$(cd "$here/../.." && pwd)
 build=$(cd "${1:-$top/build}" && pwd); repeats=${2:-2}; d_end=${3:-0.003}
 source "$top/scripts/env.sh"
+source "$top/bench/lib/hload_run.sh"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 lu="-shell_ksp_type preonly -shell_pc_type lu -shell_pc_factor_mat_solver_type petsc"
@@ -28,16 +29,14 @@ declare -A opts=(
 declare -A fe wait loop tan spr fac load
 for r in $(seq "$repeats"); do
   for m in "${order[@]}"; do
-    out="$work/${m}_$r"; mkdir -p "$out"
-    (cd "$top/inputs" && mpirun -np 2 "$build/lmp" -in in.hload -var out "$out" -var N 2000 -var psd toyoura_psd_x36 \
-       -var d_end "$d_end" -var n_vtk 1 -var n_out 20 -var shellfe "$build/shellfe/shellfe" \
-       -var shellfe_opts "${opts[$m]} -log_view :$out/petsc_log.txt" -log "$out/log.liggghts" > "$out/stdout" 2>&1) ||
+    out="$work/${m}_$r"
+    hload_run "$out" 2 "$build" 2000 "$d_end" -var shellfe_opts "${opts[$m]} -log_view :$out/petsc_log.txt" ||
       { echo "run $m $r failed: $(grep -m1 ERROR "$out/stdout")"; exit 1; }
-    nex=$(grep -o "shellfe partner: [0-9]* exchanges" "$out/stdout" | awk '{print $3}')
+    nex=$(hload_exchanges "$out/stdout")
     count() { awk -v e="$1" '$1 == e {print $2; exit}' "$out/petsc_log.txt"; }
-    fe[$m]+=" $(grep -o "FE solves [0-9.]* s ([0-9.]* ms" "$out/stdout" | awk '{print $5}' | tr -d '(')"
-    wait[$m]+=" $(grep -o "partner wait [0-9.]* s ([0-9.]* ms" "$out/stdout" | awk '{print $5}' | tr -d '(')"
-    loop[$m]+=" $(grep "^Loop time" "$out/stdout" | tail -1 | awk '{print $4}')"
+    fe[$m]+=" $(hload_fe_solve_ms "$out/stdout")"
+    wait[$m]+=" $(hload_partner_wait_ms "$out/stdout")"
+    loop[$m]+=" $(hload_loop_time "$out/stdout")"
     per_exchange() { local c; c=$(count "$1"); /usr/bin/python3 -c "print(${c:-0} / $nex)"; }
     tan[$m]+=" $(per_exchange ShellTangent)"
     spr[$m]+=" $(per_exchange ShellSpringRefresh)"

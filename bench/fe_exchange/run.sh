@@ -36,8 +36,8 @@ for mesh in "6 20" "10 30" "20 60"; do
   read -r w h <<<"$mesh"
   ne=$((w * h))
   in="$work/plates_${w}x${h}.in"; plates_in "$in" "$w" "$h"
-  # in.hload's linear solver for its small plates (PETSc LU); MUMPS from 1200 elements per plate on, as
-  # bench/coupling_overhead.sh
+  # in.hload's linear solver for its small plates (PETSc LU); shellfe's default MUMPS (its own ordering) from 1200
+  # elements per plate on
   if ((ne >= 1200)); then lin=(); else lin=(-shell_ksp_type preonly -shell_pc_type lu -shell_pc_factor_mat_solver_type petsc); fi
   declare -A out=()
   for m in "${order[@]}"; do
