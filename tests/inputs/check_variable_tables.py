@@ -2,7 +2,7 @@
 bad values.
 
 1. The tables and the inputs agree (no lmp needed):
-   - every `variable NAME index` line of in.hload, in.triaxial, in.density and of the files they include has a row
+   - every `variable NAME index` line of in.hload, in.triaxial, in.density, in.triaxial_walls and of the files they include has a row
      in the input's table, and every row names a file (column where) that declares that variable;
    - the input runs `check_variables checks/INPUT.vars folder inputs` right after its variable block;
    - every row has at least one case in bad_variables.table, and every case names a row (or is a variable the
@@ -28,7 +28,7 @@ from dspile_checks import INPUTS, LMP, SRC, option
 
 LMP = LMP or os.path.join(SRC, 'build', 'lmp')
 TABLE = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'bad_variables.table')
-NAMES = ['in.hload', 'in.triaxial', 'in.density']
+NAMES = ['in.hload', 'in.triaxial', 'in.density', 'in.triaxial_walls']
 TIMEOUT = float(os.environ.get('DSPILE_ERROR_TIMEOUT', '30'))
 INDEX_RE = re.compile(r'^\s*variable\s+(\S+)\s+index\b')
 
