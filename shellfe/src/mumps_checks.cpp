@@ -38,17 +38,26 @@ std::string mumps_error_text(PetscInt infog1, PetscInt infog2) {
   }
 }
 
-void check_mumps_ordering(KSP ksp) {
+namespace {
+// The KSP's preconditioner if it is a MUMPS factorisation (LU or Cholesky), else nullptr; `what` names the caller
+// in PETSc error messages.
+PC mumps_factor_pc(KSP ksp, const char *what) {
   PC pc;
-  PetscBool is_lu = PETSC_FALSE, is_chol = PETSC_FALSE, set = PETSC_FALSE;
+  PetscBool is_lu = PETSC_FALSE, is_chol = PETSC_FALSE;
   MatSolverType type = nullptr;
+  petsc_check(KSPGetPC(ksp, &pc), (std::string(what) + " (KSPGetPC)").c_str());
+  petsc_check(PetscObjectTypeCompare((PetscObject)pc, PCLU, &is_lu), (std::string(what) + " (PC type)").c_str());
+  petsc_check(PetscObjectTypeCompare((PetscObject)pc, PCCHOLESKY, &is_chol), (std::string(what) + " (PC type)").c_str());
+  if (!is_lu && !is_chol) return nullptr;
+  petsc_check(PCFactorGetMatSolverType(pc, &type), (std::string(what) + " (PCFactorGetMatSolverType)").c_str());
+  return type && std::strcmp(type, MATSOLVERMUMPS) == 0 ? pc : nullptr;
+}
+}  // namespace
+
+void check_mumps_ordering(KSP ksp) {
+  if (!mumps_factor_pc(ksp, "solver setup")) return;
+  PetscBool set = PETSC_FALSE;
   char ordering[64] = "";
-  petsc_check(KSPGetPC(ksp, &pc), "solver setup (KSPGetPC)");
-  petsc_check(PetscObjectTypeCompare((PetscObject)pc, PCLU, &is_lu), "solver setup (PC type)");
-  petsc_check(PetscObjectTypeCompare((PetscObject)pc, PCCHOLESKY, &is_chol), "solver setup (PC type)");
-  if (!is_lu && !is_chol) return;
-  petsc_check(PCFactorGetMatSolverType(pc, &type), "solver setup (PCFactorGetMatSolverType)");
-  if (!type || std::strcmp(type, MATSOLVERMUMPS) != 0) return;
   petsc_check(PetscOptionsGetString(NULL, "shell_", "-pc_factor_mat_ordering_type", ordering, sizeof ordering, &set),
               "solver setup (options)");
   // 'external' lets MUMPS order (PETSc's default with MUMPS); 'natural' is the identity, its own inverse, and accepted
@@ -88,15 +97,9 @@ double mumps_null_pivot_threshold(double thickness, double h_max) {
 }
 
 void set_mumps_null_pivot_threshold(KSP ksp, double cntl3) {
-  PC pc;
-  PetscBool is_lu = PETSC_FALSE, is_chol = PETSC_FALSE, user = PETSC_FALSE, mat_set = PETSC_FALSE, pmat_set = PETSC_FALSE;
-  MatSolverType type = nullptr;
-  petsc_check(KSPGetPC(ksp, &pc), "null-pivot threshold (KSPGetPC)");
-  petsc_check(PetscObjectTypeCompare((PetscObject)pc, PCLU, &is_lu), "null-pivot threshold (PC type)");
-  petsc_check(PetscObjectTypeCompare((PetscObject)pc, PCCHOLESKY, &is_chol), "null-pivot threshold (PC type)");
-  if (!is_lu && !is_chol) return;
-  petsc_check(PCFactorGetMatSolverType(pc, &type), "null-pivot threshold (PCFactorGetMatSolverType)");
-  if (!type || std::strcmp(type, MATSOLVERMUMPS) != 0) return;
+  PC pc = mumps_factor_pc(ksp, "null-pivot threshold");
+  if (!pc) return;
+  PetscBool user = PETSC_FALSE, mat_set = PETSC_FALSE, pmat_set = PETSC_FALSE;
   petsc_check(PetscOptionsHasName(NULL, "shell_", "-mat_mumps_cntl_3", &user), "null-pivot threshold (options)");
   if (user) return;  // the user's threshold: PETSc sets it at the analysis
   petsc_check(PCGetOperatorsSet(pc, &mat_set, &pmat_set), "null-pivot threshold (PCGetOperatorsSet)");
