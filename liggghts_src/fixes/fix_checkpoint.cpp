@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -29,7 +30,8 @@ using namespace FixConst;
 
 namespace {
 
-const char *kSyntax = "fix ID group checkpoint N PREFIX [keep K] [first yes|no] [signals yes|no] [poll P]";
+const char *kSyntax =
+    "fix ID group checkpoint N PREFIX [keep K] [first yes|no] [signals yes|no] [poll P] [seconds T]";
 
 bool parse_positive_int(const char *s, int &v) {
   char *end = nullptr;
@@ -43,7 +45,8 @@ bool parse_positive_int(const char *s, int &v) {
 }  // namespace
 
 FixCheckpoint::FixCheckpoint(LAMMPS *lmp, int narg, char **arg)
-    : Fix(lmp, narg, arg), keep_(2), first_(false), period_(1), signals_(true), poll_(50) {
+    : Fix(lmp, narg, arg), keep_(2), first_(false), period_(1), signals_(true), poll_(50), seconds_(0),
+      last_time_(MPI_Wtime()) {
   if (narg < 5)
     error->all(FLERR, (std::string("Illegal fix checkpoint command: N and PREFIX needed (syntax: ") + kSyntax + ")")
                           .c_str());
@@ -70,13 +73,22 @@ FixCheckpoint::FixCheckpoint(LAMMPS *lmp, int narg, char **arg)
       if (!parse_positive_int(v.c_str(), poll_))
         error->all(FLERR, ("Illegal fix checkpoint command: poll = " + v +
                            " (allowed: an integer P >= 1, the steps between two checks for a stop signal)").c_str());
+    } else if (key == "seconds") {
+      char *end = nullptr;
+      const double t = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !(t >= 0) || !std::isfinite(t))
+        error->all(FLERR, ("Illegal fix checkpoint command: seconds = " + v +
+                           " (allowed: a number T >= 0, the wall-clock seconds between two checkpoints; 0: by "
+                           "steps only)").c_str());
+      seconds_ = t;
     } else {
       error->all(FLERR, ("Illegal fix checkpoint command: keyword '" + key +
-                         "' (allowed: keep K, first yes|no, signals yes|no, poll P; syntax: " + kSyntax + ")").c_str());
+                         "' (allowed: keep K, first yes|no, signals yes|no, poll P, seconds T; syntax: " + kSyntax +
+                         ")").c_str());
     }
   }
-  // end_of_step runs every nevery steps: at every checkpoint step and, with signals, at every poll step
-  nevery = signals_ ? std::gcd(period_, poll_) : period_;
+  // end_of_step runs every nevery steps: at every checkpoint step and, with signals or seconds, at every poll step
+  nevery = polls() ? std::gcd(period_, poll_) : period_;
   if (signals_) dspile::StopSignalHandler::hold();
 }
 
@@ -94,18 +106,25 @@ void FixCheckpoint::setup(int) {
 
 void FixCheckpoint::end_of_step() {
   const bigint step = update->ntimestep;
-  const bool due = step % period_ == 0;
-  if (due) write_checkpoint();
-  if (signals_ && step % poll_ == 0) {
-    const int signo = caught_signal_on_any_rank();
-    if (signo != 0) stop_for_signal(signo, due);
+  bool written = step % period_ == 0;
+  if (written) write_checkpoint();
+  if (!polls() || step % poll_ != 0) return;
+  const PollResult r = poll_ranks();
+  if (r.time_due && !written) {
+    write_checkpoint();
+    written = true;
   }
+  if (r.signo != 0) stop_for_signal(r.signo, written);
 }
 
-int FixCheckpoint::caught_signal_on_any_rank() const {
-  int mine = dspile::StopSignalHandler::caught(), any = 0;
-  MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
-  return any;
+// One MPI_Allreduce: the largest signal number any rank has caught, and whether `seconds` have passed on rank 0's
+// clock since the last checkpoint (rank 0 decides, so every rank writes at the same step).
+FixCheckpoint::PollResult FixCheckpoint::poll_ranks() const {
+  int mine[2] = {signals_ ? dspile::StopSignalHandler::caught() : 0,
+                 comm->me == 0 && seconds_ > 0 && MPI_Wtime() - last_time_ >= seconds_ ? 1 : 0};
+  int any[2] = {0, 0};
+  MPI_Allreduce(mine, any, 2, MPI_INT, MPI_MAX, world);
+  return {any[0], any[1] != 0};
 }
 
 // Every rank has the same signo at the same step (the Allreduce above), so every rank throws here: lmp's main
@@ -149,6 +168,7 @@ std::string FixCheckpoint::write_checkpoint() {
     if (logfile) std::fputs(msg, logfile), std::fflush(logfile);
   }
   last_written_ = file;
+  last_time_ = MPI_Wtime();
   return file;
 }
 

@@ -1,7 +1,8 @@
 /* ----------------------------------------------------------------------
    dspile - fix checkpoint
 
-   Writes LIGGGHTS restart files during a run, every N steps (and with `first yes` at the run's start), so that
+   Writes LIGGGHTS restart files during a run, every N steps and, with `seconds T`, at the first poll step after
+   T seconds of wall-clock time since the last one (and with `first yes` at the run's start), so that
    a killed run can be resumed
    (read_restart): PREFIX_<step>.restart, written as PREFIX_<step>.restart.tmp and renamed when complete, so
    that a file with the final name is always whole; the `keep` newest are kept, older ones are deleted.
@@ -40,8 +41,15 @@ class FixCheckpoint : public Fix {
  private:
   // PREFIX_<step>.restart for the current step (every rank takes part); returns its name
   std::string write_checkpoint();
-  // signals yes: the signal any rank has caught since the run started (0: none), agreed by every rank
-  int caught_signal_on_any_rank() const;
+  // signals yes or seconds T: end_of_step asks every rank at each poll step
+  bool polls() const { return signals_ || seconds_ > 0; }
+  // the signal any rank has caught since the run started (0: none) and whether seconds T have passed since the
+  // last checkpoint on rank 0's clock, agreed by every rank
+  struct PollResult {
+    int signo;
+    bool time_due;
+  };
+  PollResult poll_ranks() const;
   // writes this step's checkpoint (unless just written), says so and throws dspile::RunStopRequest on every rank
   void stop_for_signal(int signo, bool written_now);
   // the checkpoint files of this prefix on disk, by step, without the `keep` newest: deleted after a write
@@ -52,7 +60,9 @@ class FixCheckpoint : public Fix {
   bool first_;          // also write one at the run's set-up (its first step), before the first multiple of N
   int period_;          // N: steps between two checkpoints
   bool signals_;        // catch the stop signals (coupling/stop_signals.h) and stop cleanly after a checkpoint
-  int poll_;            // signals yes: steps between two checks whether a rank caught one (an MPI_Allreduce)
+  int poll_;            // steps between two checks whether a rank caught a signal or T has passed (an MPI_Allreduce)
+  double seconds_;      // T: wall-clock seconds between two checkpoints (0: by steps only)
+  double last_time_;    // MPI_Wtime() of the last checkpoint (of the fix's creation before the first)
   std::string last_written_;  // the newest checkpoint this fix wrote
 };
 
