@@ -66,7 +66,7 @@ FixShellCouple::FixShellCouple(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, nar
 const cpl::ShellMesh &FixShellCouple::fe_mesh() const { return partner_->client().mesh(); }
 
 void FixShellCouple::fail(const std::string &msg, bool local) {
-  if (partner_) partner_->client().abort("DEM side: " + msg);
+  if (partner_) partner_->abort("DEM side: " + msg);
   std::string full = msg.compare(0, 10, "Fix shell/") == 0 ? msg : "Fix shell/couple: " + msg;
   if (local) {
     // error->one writes the message to the screen only and ends with MPI_Abort, which does not flush stdio:

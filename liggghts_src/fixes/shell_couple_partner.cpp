@@ -72,6 +72,11 @@ void ShellCouplePartner::handshake(const ShellCoupleOptions &o, double dt) {
   client_->handshake(req);
 }
 
+void ShellCouplePartner::abort(const std::string &reason) {
+  if (client_) client_->abort(reason);
+  if (mode_ == Mode::Mpmd) cpl::mpmd_session_ended();  // told already: lmp's MPI_Finalize need not tell it again
+}
+
 void ShellCouplePartner::close(long long step, FILE *warn) {
   try {
     if (client_) client_->shutdown(step);

@@ -22,6 +22,8 @@ class ShellCouplePartner {
   // The protocol handshake (the FE mesh is then client().mesh()); a refusal throws dspile::coupling::CouplingError.
   // partner mpmd with args: first sends the structure the input file that args names (read on rank 0).
   void handshake(const ShellCoupleOptions &options, double dt);
+  // Ends the session with Abort(reason) to the partner (best effort; the run stops with an error next).
+  void abort(const std::string &reason);
   // Shuts the session down at `step` (a failure is only a warning on `warn`), then disconnects a spawned partner.
   void close(long long step, FILE *warn);
   ~ShellCouplePartner();
