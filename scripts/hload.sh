@@ -28,7 +28,7 @@ if [[ "${1:-}" == "--mpmd" ]]; then
   shift
   again="--resume --mpmd"
   mpmd=(-var partner mpmd : -np 1 "$top/build/shellfe/shellfe" -partner)
-  echo "shellfe as the second application of the mpirun: ${mpmd[*]:3}"
+  echo "shellfe as the second application of the mpirun: ${mpmd[*]:4}"
 fi
 cd "$top/inputs"
 # A run stopped by a signal (a batch system's time limit, Ctrl-C: doc/fix_checkpoint.md) has written a checkpoint
