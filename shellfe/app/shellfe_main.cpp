@@ -235,10 +235,10 @@ static int main_partner(int argc, char **argv, const char *in) {
     MPI_Abort(MPI_COMM_WORLD, 1);
     return 1;
   }
+  // The options sent with the input come after the command line's, so they win where both name one.
+  if (in == nullptr && PetscOptionsInsertString(NULL, sent.options.c_str()) != 0) MPI_Abort(MPI_COMM_WORLD, 1);
   // The DEM side decides when a coupled run ends (coupling/stop_signals.h): on a batch system's SIGTERM its
   // checkpoint asks this partner for its state, then shuts it down. PETSc's handler would abort the job instead.
-  // the options sent with the input come after the command line's, so they win where both name one
-  if (in == nullptr && PetscOptionsInsertString(NULL, sent.options.c_str()) != 0) MPI_Abort(MPI_COMM_WORLD, 1);
   dspile::coupling::ignore_stop_signals();
   const int rc = run_partner(in, sent, c.local, c.inter);
   dspile::coupling::default_stop_signals();  // served and written: nothing left to protect
