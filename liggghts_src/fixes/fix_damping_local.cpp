@@ -47,7 +47,8 @@ bool parse_double(const char *s, double &out) {
 }  // namespace
 
 FixDampingLocal::FixDampingLocal(LAMMPS *lmp, int narg, char **arg)
-    : Fix(lmp, narg, arg), alpha_(0.0), torque_flag_(true), setup_forces_pending_(false) {
+    : Fix(lmp, narg, arg), alpha_(0.0), torque_flag_(true), setup_forces_pending_(false),
+      force_local_{0.0, 0.0, 0.0}, force_all_{0.0, 0.0, 0.0}, force_reduced_(true) {
   // fix ID group damping/local alpha [torque yes|no]
   if (narg < 4)
     error->all(FLERR, "Illegal fix damping/local command: damping ratio alpha missing "
@@ -82,6 +83,12 @@ FixDampingLocal::FixDampingLocal(LAMMPS *lmp, int narg, char **arg)
       error->all(FLERR, msg.c_str());
     }
   }
+
+  // f_ID[1..3]: the total damping force, an extensive global vector (summed over the atoms, as fix addforce's)
+  vector_flag = 1;
+  size_vector = 3;
+  global_freq = 1;
+  extvector = 1;
 
   if (torque_flag_ && (!atom->torque_flag || !atom->omega_flag))
     error->all(FLERR, "Fix damping/local with torque yes needs per-atom omega and torque "
@@ -150,15 +157,17 @@ void FixDampingLocal::apply_damping() {
   double rate_per_length[3] = {0.0, 0.0, 0.0};
   if (streaming)
     for (int k = 0; k < 3; k++) rate_per_length[k] = domain->h_rate[k] / domain->prd[k];
+  for (int k = 0; k < 3; k++) force_local_[k] = 0.0;
+  force_reduced_ = false;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    if (streaming && (mask[i] & stream_bits)) {
-      for (int k = 0; k < 3; k++) {
-        const double u = v[i][k] - domain->h_ratelo[k] - rate_per_length[k] * (x[i][k] - domain->boxlo[k]);
-        f[i][k] -= alpha_ * std::fabs(f[i][k]) * sign_of(u);
-      }
-    } else {
-      for (int k = 0; k < 3; k++) f[i][k] -= alpha_ * std::fabs(f[i][k]) * sign_of(v[i][k]);
+    for (int k = 0; k < 3; k++) {
+      const double u = (streaming && (mask[i] & stream_bits))
+                           ? v[i][k] - domain->h_ratelo[k] - rate_per_length[k] * (x[i][k] - domain->boxlo[k])
+                           : v[i][k];
+      const double damping = -alpha_ * std::fabs(f[i][k]) * sign_of(u);
+      f[i][k] += damping;
+      force_local_[k] += damping;
     }
   }
   if (!torque_flag_) return;
@@ -168,4 +177,14 @@ void FixDampingLocal::apply_damping() {
     if (!(mask[i] & groupbit)) continue;
     for (int k = 0; k < 3; k++) torque[i][k] -= alpha_ * std::fabs(torque[i][k]) * sign_of(omega[i][k]);
   }
+}
+
+// f_ID[n]: the damping force of the last application summed over the ranks (reduced once per application, on
+// the first request, so thermo output and variables may ask for all three components at no extra cost)
+double FixDampingLocal::compute_vector(int n) {
+  if (!force_reduced_) {
+    MPI_Allreduce(force_local_, force_all_, 3, MPI_DOUBLE, MPI_SUM, world);
+    force_reduced_ = true;
+  }
+  return force_all_[n];
 }

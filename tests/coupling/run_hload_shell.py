@@ -13,6 +13,9 @@ particle VTK snapshots):
     interval), so the balance holds to the sand-force change over one exchange interval, a small fraction of
     the total (measured: up to 4.2 N of the 739 N sand force on a plate, 2 DEM ranks, 3 mm, after the first output; anchoring the interface springs at
     the sent instead of the extrapolated state gave 111 N, an error this check is meant to catch);
+  * force balance on the sand in X at every output row: its forces on the plates, the Y walls, the top wall and
+    the base sum to the local damping force on it (fix damping/local's total) within TOL_BALANCE of the sand's
+    force on one plate (the rest is the sand's inertia);
   * the load (head reaction in X) rises with the head displacement (least-squares slope > 0, last third above
     the first third);
   * particles next to the two plates move in opposite vertical directions: checked if the mean vertical
@@ -145,6 +148,31 @@ def test_force_balance_on_the_plates(balance):
     assert len(common) >= 3 and worst < TOL_BALANCE * sand_scale, \
         f'force balance on the plates: worst {worst:.3f} N, more than {TOL_BALANCE:.0%} of the sand force ' \
         f'{sand_scale:.1f} N on one plate'
+
+
+def test_force_balance_on_the_sand(run):
+    # Newton on the sand in X: its forces on the plates, the Y walls, the top wall and the base (LIGGGHTS' mesh
+    # stress totals) sum to the local damping force on it (fix damping/local's total), up to the sand's inertia.
+    # The walls carry a large share of the load (their friction), so a wall force counted wrongly, twice or not
+    # at all, breaks the sum by far more than the tolerance.
+    hdr, rows = csv_columns(os.path.join(run[0], 'load_displacement.csv'))
+    c = {n: i for i, n in enumerate(hdr)}
+    bodies = ('sand_on_left_plate_x_N', 'sand_on_right_plate_x_N', 'sand_on_y_walls_x_N', 'sand_on_top_x_N',
+              'sand_on_base_x_N')
+    scale = max(abs(r[c['sand_on_left_plate_x_N']]) for r in rows)
+    worst, walls = 0.0, 0.0
+    for r in rows[1:]:
+        on_bodies = sum(r[c[b]] for b in bodies)
+        residual = on_bodies - r[c['damping_on_sand_x_N']]
+        worst = max(worst, abs(residual))
+        walls = max(walls, abs(r[c['sand_on_y_walls_x_N']] + r[c['sand_on_top_x_N']] + r[c['sand_on_base_x_N']]))
+        print(f'd = {r[c["head_disp_mm"]]:.3f} mm: on the bodies {on_bodies:+.3f} N, damping '
+              f'{r[c["damping_on_sand_x_N"]]:+.3f} N, residual (inertia) {residual:+.3f} N')
+    print(f'worst residual {worst:.3f} N = {worst / scale:.2%} of the sand force {scale:.1f} N on one plate; '
+          f'the walls and the base carry up to {walls:.1f} N')
+    assert len(rows) >= 3 and worst < TOL_BALANCE * scale, \
+        f'force balance on the sand in X: worst residual {worst:.3f} N, more than {TOL_BALANCE:.0%} of the sand ' \
+        f'force {scale:.1f} N on one plate'
 
 
 def test_load_rises_with_head_displacement(run):

@@ -8,7 +8,9 @@
 #include <string>
 
 #include "atom.h"
+#include "fix.h"
 #include "lammps.h"
+#include "modify.h"
 #include "lammps_session.h"
 #include "test_fix_support.h"
 
@@ -51,6 +53,14 @@ struct Result {
   double v[3], w[3];
 };
 
+// The fix's global vector f_ID[1..3]: the total damping force of its last application.
+double damping_force(LammpsSession &s, const char *fix_id, int component) {
+  LAMMPS_NS::Modify *modify = s.lmp()->modify;
+  const int ifix = modify->find_fix(fix_id);
+  EXPECT_GE(ifix, 0) << "no fix " << fix_id;
+  return ifix < 0 ? 0.0 : modify->fix[ifix]->compute_vector(component);
+}
+
 Result run(LammpsSession &s, int steps) {
   s.command("run " + std::to_string(steps));
   Result r;
@@ -77,6 +87,10 @@ TEST(FixDampingLocal, ConstantForceWithAndAgainstMotion) {
   EXPECT_NEAR(r.v[1], -v0 + (1 + alpha) * a * t, 1e-12 * (v0 + a * t));
   EXPECT_NEAR(r.v[2], 0.1, 1e-14);
   ASSERT_LT(r.v[1], 0.0) << "test set-up: vy must not change sign";
+  // the damping force the fix reports: -alpha F with the motion (x), +alpha F against it (y), none in z
+  EXPECT_NEAR(damping_force(s, "damp", 0), -alpha * F, 1e-15);
+  EXPECT_NEAR(damping_force(s, "damp", 1), alpha * F, 1e-15);
+  EXPECT_EQ(damping_force(s, "damp", 2), 0.0);
 }
 
 // Gravity (fix gravity, its own post_force fix) is damped like any other force.
@@ -147,6 +161,9 @@ TEST(FixDampingLocal, GroupAndZeroAlpha) {
   const double t = kSteps * kDt, a = F / kMass;
   EXPECT_NEAR(v1[0], v0 + 0.1 * a * t, 1e-12 * v0);
   EXPECT_NEAR(v2[0], v0 + a * t, 1e-12 * v0);
+  // each fix reports the damping of its own group only: 0.9 F on particle 1, nothing from alpha = 0
+  EXPECT_NEAR(damping_force(s, "damp", 0), -0.9 * F, 1e-15);
+  EXPECT_EQ(damping_force(s, "none", 0), 0.0);
 }
 
 // Wall forces (fix wall/gran adds them in post_force, defined after the damping fix) are damped too. The sphere is
