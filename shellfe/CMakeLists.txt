@@ -15,6 +15,7 @@ add_library(shellfe_lib STATIC
   src/nonlinear_driver.cpp
   src/snes_driver.cpp
   src/dynamic_driver.cpp
+  src/ts_driver.cpp
   src/state_io.cpp
   src/output.cpp)
 set_target_properties(shellfe_lib PROPERTIES OUTPUT_NAME shellfe)

@@ -79,17 +79,11 @@ SolveInfo Solver::newton(const std::vector<double> &fe, const std::vector<double
   std::vector<double> inc_back;
   for (int it = 0;; ++it) {
     internal(fint, false, ck, cm);
-    // effective residual r = f_ext_eff - ck f_int - inertia
-    for (int d = 0; d < ndof_; ++d) {
-      double fe_eff = fe[d];
-      if (dyn) {
-        fe_eff = (1 - dyn->af) * fe[d] + dyn->af * ((*dyn->fe0)[d] - (*dyn->fint0)[d]);
-        a1[d] = (inc[d] - dyn->dt * (*dyn->v0)[d] - dyn->dt * dyn->dt * (0.5 - dyn->beta) * (*dyn->a0)[d]) /
-                (dyn->beta * dyn->dt * dyn->dt);
-        inertia[d] = mass_[d] * ((1 - dyn->am) * a1[d] + dyn->am * (*dyn->a0)[d]);
-      }
-      r[d] = fe_eff - ck * fint[d] - inertia[d];
-    }
+    // effective residual r = f_ext_eff - ck f_int - inertia (dynamic: dynamic_driver.cpp)
+    if (dyn)
+      dynamic_residual(*dyn, fe, inc, fint, r, a1, inertia);
+    else
+      for (int d = 0; d < ndof_; ++d) r[d] = fe[d] - ck * fint[d] - inertia[d];
     double gap = 0;
     const double rn2 = constrained_residual(r, pv, ck, rr, gap);
     const double ref = residual_reference(norm2(fe), norm2(fint), norm2(inertia));

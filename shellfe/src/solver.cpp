@@ -1,6 +1,7 @@
 // shellfe::Solver, set-up and accessors: the mesh split over the ranks, the PETSc objects and options, and what
 // callers read of the state. The rest of the class is in constraints.cpp, loads.cpp, assembly.cpp,
-// linear_solver.cpp, nonlinear_driver.cpp, dynamic_driver.cpp and state_io.cpp (solver_detail.h: what they share).
+// linear_solver.cpp, nonlinear_driver.cpp, snes_driver.cpp, dynamic_driver.cpp, ts_driver.cpp and state_io.cpp
+// (solver_detail.h: what they share).
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -94,6 +95,10 @@ Solver::Solver(const Problem &problem, MPI_Comm comm) : problem_(problem), comm_
 
 Solver::~Solver() {
   // destructors must not throw; errors here are ignored on purpose
+  if (ts_) (void)TSDestroy(&ts_);
+  if (ts_x_) (void)VecDestroy(&ts_x_);
+  if (ts_v_) (void)VecDestroy(&ts_v_);
+  if (ts_f_) (void)VecDestroy(&ts_f_);
   if (snes_) (void)SNESDestroy(&snes_);
   if (snes_ctx_ && snes_ctx_->x_eval) (void)VecDestroy(&snes_ctx_->x_eval);
   if (snes_f_) (void)VecDestroy(&snes_f_);
@@ -214,6 +219,15 @@ void Solver::setup_petsc() {
                   "or snes (PETSc SNES, options -shell_snes_...)");
     use_snes_ = d == "snes";
     if (use_snes_) PetscCall(setup_snes());
+    // the dynamic driver: the hand-written generalized-alpha Newton (default) or PETSc's TS TSALPHA2 (ts_driver.cpp)
+    char dynamic[32] = "native";
+    PetscCall(PetscOptionsGetString(NULL, "shell_", "-dynamic", dynamic, sizeof dynamic, NULL));
+    const std::string dd = dynamic;
+    if (dd != "native" && dd != "ts")
+      throw Error("-shell_dynamic " + dd + ": unknown dynamic driver; allowed: native (the hand-written generalized-alpha "
+                  "step, default) or ts (PETSc TS of type alpha2, options -shell_ts_...)");
+    use_ts_ = dd == "ts";
+    if (use_ts_) PetscCall(setup_ts());
     PetscFunctionReturn(0);
   };
   petsc_check(setup(), "solver setup");

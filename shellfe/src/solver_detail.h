@@ -1,5 +1,6 @@
 // Private to shellfe/src: what the files of shellfe::Solver (solver.cpp, constraints.cpp, loads.cpp, assembly.cpp,
-// linear_solver.cpp, nonlinear_driver.cpp, dynamic_driver.cpp, state_io.cpp) share and callers must not see.
+// linear_solver.cpp, nonlinear_driver.cpp, snes_driver.cpp, dynamic_driver.cpp, ts_driver.cpp, state_io.cpp) share
+// and callers must not see.
 #pragma once
 #include <petscsys.h>
 
@@ -41,10 +42,23 @@ extern PetscLogEvent ev_force, ev_tangent, ev_spring_refresh;
 }  // namespace detail
 
 // Generalized-alpha coefficients and the start-of-step state (Chung & Hulbert 1993, J. Appl. Mech. 60:371): set by
-// advance (dynamic_driver.cpp), read by the Newton iteration (nonlinear_driver.cpp).
+// advance (dynamic_driver.cpp), read by the residual of both dynamic drivers (dynamic_residual). am, af are Chung &
+// Hulbert's (M a_{n+1-am}, f(n+1-af)); PETSc's TSALPHA2 calls 1 - am, 1 - af alpha_m, alpha_f.
 struct Solver::Dynamic {
   double dt, am, af, beta, gamma;
   const std::vector<double> *v0, *a0, *fint0, *fe0;
+};
+
+// What the TS driver's callbacks (ts_driver.cpp) share during one dynamic step.
+struct Solver::TsContext {
+  Dynamic dyn{};                                            // the step's coefficients and start-of-step state
+  const std::vector<double> *fe = nullptr, *pv = nullptr;  // the step's targets
+  std::vector<double> inc;                                 // the step's increment, as the Newton corrections summed
+  std::vector<double> fint, r, rr, a1, inertia;            // of the last residual evaluation
+  double residual = 0, gap = 0, rn2 = 0;  // relative residual (free rows), constraint gap, squared free norm
+  bool negligible = false;                // the last correction was below the round-off floor (nonlinear_driver)
+  bool start_phase = false;               // TSALPHA2's own start (backward-Euler half steps), answered with F = 0
+  std::string linear_failure, ksp_reason;
 };
 
 // What the SNES driver's callbacks (snes_driver.cpp) share during one static solve.

@@ -1,12 +1,25 @@
 // Dynamics: lumped masses + generalized-alpha. A cantilever strip released from a static tip deflection vibrates
 // in its first bending mode; its period must match beam theory, f1 = 1.875^2 / (2 pi L^2) sqrt(E I / (rho A)).
+// Every test runs with both dynamic drivers (-shell_dynamic native / ts: the hand-written step and PETSc's TSALPHA2,
+// shellfe/src/ts_driver.cpp) and the same assertions; the two are also compared with each other.
+#include <algorithm>
 #include <cstdio>
+#include <memory>
+#include <string>
 
 #include "benchmarks.h"
 
 using namespace shelltest;
 
 static auto *const petsc_env = ::testing::AddGlobalTestEnvironment(new PetscEnvironment);
+
+// Fixture of tests that run with both dynamic drivers, selected through the options database as a user would.
+class DynamicDriverTest : public ::testing::TestWithParam<const char *> {
+ protected:
+  void SetUp() override { PetscOptionsSetValue(NULL, "-shell_dynamic", GetParam()); }
+  void TearDown() override { PetscOptionsClearValue(NULL, "-shell_dynamic"); }
+};
+INSTANTIATE_TEST_SUITE_P(Drivers, DynamicDriverTest, ::testing::Values("native", "ts"));
 
 static double measured_period(bool nonlinear, double rho_inf = 1.0) {
   const double L = 0.2, b = 0.02, t = 0.002, E = 7e10, rho = 2700;
@@ -39,17 +52,17 @@ static double measured_period(bool nonlinear, double rho_inf = 1.0) {
   return T;
 }
 
-TEST(ShellDynamic, CantileverFirstBendingPeriodLinear) { measured_period(false); }
-TEST(ShellDynamic, CantileverFirstBendingPeriodNonlinear) { measured_period(true); }
+TEST_P(DynamicDriverTest, CantileverFirstBendingPeriodLinear) { measured_period(false); }
+TEST_P(DynamicDriverTest, CantileverFirstBendingPeriodNonlinear) { measured_period(true); }
 // Numerical damping (rho_inf = 0.8) must not change the low-frequency period noticeably (second-order accuracy).
-TEST(ShellDynamic, CantileverFirstBendingPeriodWithNumericalDamping) { measured_period(false, 0.8); }
+TEST_P(DynamicDriverTest, CantileverFirstBendingPeriodWithNumericalDamping) { measured_period(false, 0.8); }
 
 // Energy: with rho_inf = 1 the generalized-alpha scheme conserves the energy of a linear system, so the kinetic
 // energy from velocities() plus the strain energy 1/2 u . f_int stays at the strain energy of the released static
 // state... from the end of the first step on: generalized-alpha interpolates the external force over a step, so
 // the release happens during the first step and the load does work on it. kinetic_energy() includes the rotary
 // inertia; the translational part from velocities() and the nodal masses must agree with it closely.
-TEST(ShellDynamic, EnergyConservedWithoutNumericalDamping) {
+TEST_P(DynamicDriverTest, EnergyConservedWithoutNumericalDamping) {
   const double L = 0.2, b = 0.02, t = 0.002, E = 7e10, rho = 2700;
   const int nx = 10;
   Problem p = cantilever(L, b, t, E, 0.0, nx, 1);
@@ -90,4 +103,111 @@ TEST(ShellDynamic, EnergyConservedWithoutNumericalDamping) {
   EXPECT_LT(worst, 1e-6);
   EXPECT_LT(kdiff, 1e-3);
   EXPECT_GT(kmax / E0, 0.9);  // the energy really goes through the kinetic form
+}
+
+// The tip history of the released cantilever (as measured_period) over `steps` steps of T1/80 with the driver
+// `driver`; `switch_at` > 0: the run is saved after that many steps and continued by a new solver with the other
+// driver from restore_state (the state of one driver must be the state of the other).
+struct TipHistory {
+  std::vector<double> t, w;
+  int iterations = 0;
+};
+static TipHistory tip_history(const char *driver, bool nonlinear, double rho_inf, int steps, int switch_at = 0) {
+  const double L = 0.2, b = 0.02, t = 0.002, E = 7e10, rho = 2700;
+  Problem p = cantilever(L, b, t, E, 0.0, 10, 1);
+  p.density = rho;
+  p.analysis.nonlinear = nonlinear;
+  p.analysis.rho_inf = rho_inf;
+  add_tip_load(p, UZ, nonlinear ? 7.0 : 1.0);  // P L^3 / (3 E I) = 2.9 mm / 20 mm (0.1 of the length)
+  const double I = b * t * t * t / 12, f1 = 1.875104 * 1.875104 / (2 * M_PI * L * L) * std::sqrt(E * I / (rho * b * t));
+  const double dt = 1 / f1 / 80;
+  const std::string other = std::string(driver) == "ts" ? "native" : "ts";
+  PetscOptionsSetValue(NULL, "-shell_dynamic", driver);
+  auto s = std::make_unique<Solver>(p, PETSC_COMM_WORLD);
+  s->solve_static(nonlinear ? 4 : 1);
+  s->set_load_factor(0.0);
+  const int tip = s->node_set("tip")[0];
+  TipHistory h;
+  for (int k = 1; k <= steps; ++k) {
+    if (k == switch_at + 1 && switch_at > 0) {
+      const std::vector<double> state = s->save_state();
+      PetscOptionsSetValue(NULL, "-shell_dynamic", other.c_str());
+      s = std::make_unique<Solver>(p, PETSC_COMM_WORLD);
+      s->restore_state(state);
+      s->set_load_factor(0.0);
+    }
+    h.iterations += s->advance(dt).iterations;
+    h.t.push_back(s->time());
+    h.w.push_back(s->displacements()[tip].z());
+  }
+  PetscOptionsClearValue(NULL, "-shell_dynamic");
+  return h;
+}
+
+// Largest difference of two tip histories relative to the largest tip displacement of the first.
+static double history_difference(const TipHistory &a, const TipHistory &b) {
+  double d = 0, m = 0;
+  for (size_t k = 0; k < a.w.size(); ++k) d = std::max(d, std::abs(a.w[k] - b.w[k])), m = std::max(m, std::abs(a.w[k]));
+  return d / m;
+}
+
+// Amplitude ratio of the last to the first positive peak and the mean period between upward zero crossings.
+static void decay_and_period(const TipHistory &h, double *ratio, double *period) {
+  std::vector<double> peaks, ups;
+  for (size_t k = 1; k + 1 < h.w.size(); ++k)
+    if (h.w[k] > h.w[k - 1] && h.w[k] >= h.w[k + 1] && h.w[k] > 0) peaks.push_back(h.w[k]);
+  for (size_t k = 1; k < h.w.size(); ++k)
+    if (h.w[k - 1] < 0 && h.w[k] >= 0) ups.push_back(h.t[k] - (h.t[k] - h.t[k - 1]) * h.w[k] / (h.w[k] - h.w[k - 1]));
+  *ratio = peaks.size() >= 2 ? peaks.back() / peaks.front() : 0;
+  *period = ups.size() >= 2 ? (ups.back() - ups.front()) / (ups.size() - 1) : 0;
+}
+
+// TSALPHA2 and the hand-written step are the same method on the same equations (ts_driver.cpp): with numerical
+// damping (rho_inf = 0.5, 0.8) the released cantilever's tip history, its amplitude decay and its period must agree
+// to round-off, linear and co-rotational (a large deflection), also for a run switched from one driver to the
+// other in the middle through save_state / restore_state. Measured: tip histories within 1.2e-10 of the amplitude
+// (linear: one Newton iteration per step, so the drivers differ by the round-off of the linear solve of the
+// differently scaled operator, see ts_driver.cpp) and 6e-13 (nonlinear: Newton converges both onto one solution). The decay itself is checked against the native driver
+// only (both are the scheme's own damping; the period is checked against beam theory above).
+TEST(ShellDynamicDrivers, TsAgreesWithNativeWithNumericalDamping) {
+  for (bool nonlinear : {false, true})
+    for (double rho_inf : {0.5, 0.8}) {
+      const int steps = nonlinear ? 240 : 400;  // 3 / 5 periods
+      const TipHistory n = tip_history("native", nonlinear, rho_inf, steps), t = tip_history("ts", nonlinear, rho_inf, steps);
+      const TipHistory sw = tip_history("native", nonlinear, rho_inf, steps, steps / 2);
+      double rn, pn, rt, pt;
+      decay_and_period(n, &rn, &pn);
+      decay_and_period(t, &rt, &pt);
+      const double dh = history_difference(n, t), ds = history_difference(n, sw);
+      if (rank() == 0)
+        std::printf("%s rho_inf %.1f, %d steps: amplitude ratio native %.12f ts %.12f, period native %.9e ts %.9e s; "
+                    "tip history max difference / amplitude %.1e (switched in the middle %.1e); Newton iterations "
+                    "native %d ts %d\n",
+                    nonlinear ? "nonlinear" : "linear", rho_inf, steps, rn, rt, pn, pt, dh, ds, n.iterations, t.iterations);
+      EXPECT_GT(rn, 0.0);
+      EXPECT_LT(rn, 1.0);  // the scheme damps
+      EXPECT_NEAR(rt / rn, 1.0, 1e-9);
+      EXPECT_NEAR(pt / pn, 1.0, 1e-9);
+      EXPECT_LT(dh, 1e-9);
+      EXPECT_LT(ds, 1e-9);
+      // the same iterations but where a residual lands within round-off of tol (measured: 1 step in 240)
+      EXPECT_NEAR(t.iterations, n.iterations, 0.01 * n.iterations);
+    }
+}
+
+// An unknown dynamic driver is refused with the option, the value and what is allowed.
+TEST(ShellDynamicDrivers, UnknownDriverIsRefused) {
+  Problem p = cantilever(0.2, 0.02, 0.002, 7e10, 0.0, 4, 1);
+  p.density = 2700;
+  PetscOptionsSetValue(NULL, "-shell_dynamic", "newmark");
+  try {
+    Solver s(p, PETSC_COMM_WORLD);
+    ADD_FAILURE() << "no error for -shell_dynamic newmark";
+  } catch (const Error &e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("-shell_dynamic newmark"), std::string::npos) << m;
+    EXPECT_NE(m.find("native"), std::string::npos) << m;
+    EXPECT_NE(m.find("ts"), std::string::npos) << m;
+  }
+  PetscOptionsClearValue(NULL, "-shell_dynamic");
 }

@@ -14,11 +14,14 @@
 // -shell_pc_factor_mat_solver_type mumps, set only when the user gave none of these).
 // Static solves use the hand-written Newton (nonlinear_driver.cpp) or, with -shell_nonlinear snes, a PETSc SNES under
 // the same prefix (snes_driver.cpp; -shell_snes_monitor, -shell_snes_lag_jacobian, ... apply).
+// Dynamic steps use the hand-written generalized-alpha Newton (dynamic_driver.cpp) or, with -shell_dynamic ts, a
+// PETSc TS of type TSALPHA2 under the same prefix (ts_driver.cpp; -shell_ts_monitor, -shell_snes_monitor apply).
 // Errors (bad input, singular system, Newton failure) throw shellfe::Error on every rank.
 #pragma once
 #include <mpi.h>
 #include <petscksp.h>
 #include <petscsnes.h>
+#include <petscts.h>
 
 #include <array>
 #include <memory>
@@ -139,6 +142,16 @@ class Solver {
   void element_state(int e, std::array<Vec3, 4> &u, std::array<Mat3, 4> &R) const;
   Vec24 element_linear_dofs(int e) const;
   SolveInfo newton(const std::vector<double> &fe, const std::vector<double> &pv, const Dynamic *dyn);
+  // The generalized-alpha residual of both dynamic drivers (dynamic_driver.cpp): from the step's increment inc and
+  // the internal force fint of the current configuration, the end-of-step acceleration a1, the inertia and
+  // r = f_ext_eff - (1 - af) f_int - inertia (free rows before constrained_residual).
+  void dynamic_residual(const Dynamic &dyn, const std::vector<double> &fe, const std::vector<double> &inc,
+                        const std::vector<double> &fint, std::vector<double> &r, std::vector<double> &a1,
+                        std::vector<double> &inertia) const;
+  // -shell_dynamic ts (ts_driver.cpp): the TS, TSALPHA2's coefficients for a step dt, one step.
+  PetscErrorCode setup_ts();
+  Dynamic ts_coefficients(double dt);
+  SolveInfo ts_step(const std::vector<double> &fe, const std::vector<double> &pv, const Dynamic &dyn);
   // One static load step's equilibrium: newton() or, with -shell_nonlinear snes, snes_newton() (snes_driver.cpp).
   SolveInfo static_newton(const std::vector<double> &fe, const std::vector<double> &pv);
   SolveInfo snes_newton(const std::vector<double> &fe, const std::vector<double> &pv);
@@ -232,6 +245,14 @@ class Solver {
   SNES snes_ = nullptr;
   Vec snes_f_ = nullptr, snes_x_ = nullptr;
   std::unique_ptr<SnesContext> snes_ctx_;
+  // -shell_dynamic ts: the TS (TSALPHA2), its unknown (the step's increment), velocity and residual, and what its
+  // callbacks share (ts_driver.cpp)
+  struct TsContext;
+  friend struct TsCallbacks;
+  bool use_ts_ = false;
+  TS ts_ = nullptr;
+  Vec ts_x_ = nullptr, ts_v_ = nullptr, ts_f_ = nullptr;
+  std::unique_ptr<TsContext> ts_ctx_;
   bool verbose_ = false;
   double row_scale_ = 1;  // diagonal of the constraint rows (mean element stiffness diagonal)
   // MUMPS null-pivot threshold CNTL(3), relative to the norm of MUMPS's scaled matrix (mumps_checks.cpp)
