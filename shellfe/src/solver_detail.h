@@ -59,6 +59,7 @@ struct Solver::TsContext {
   bool negligible = false;                // the last correction was below the round-off floor (nonlinear_driver)
   bool start_phase = false;               // TSALPHA2's own start (backward-Euler half steps), answered with F = 0
   std::string linear_failure, ksp_reason;
+  std::string refused;  // why the residual refused to be evaluated (ts_driver.cpp), for the error of advance
 };
 
 // What the SNES driver's callbacks (snes_driver.cpp) share during one static solve.

@@ -73,11 +73,14 @@ struct TsCallbacks {
       PetscCall(VecRestoreArrayRead(xa, &xv));
       double m[2] = {dev, size};
       PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, m, 2, MPI_DOUBLE, MPI_MAX, s.comm_));
-      PetscCheck(m[0] <= 1e-12 * m[1], s.comm_, PETSC_ERR_SUP,
-                 "-shell_dynamic ts: residual asked at a point the solver's configuration was not moved to (by %g of "
-                 "%g); the TS driver needs its own line search (no -shell_snes_linesearch_type, -shell_snes_fd, "
-                 "-shell_snes_mf or -shell_snes_test_jacobian)",
-                 m[0], m[1]);
+      if (!(m[0] <= 1e-12 * m[1])) {
+        std::ostringstream msg;
+        msg << "-shell_dynamic ts: the residual was asked at a point the solver's configuration was not moved to (by "
+            << m[0] << " of " << m[1] << "); the TS driver applies every correction itself (rotations composed) and "
+            << "cannot be used with -shell_snes_fd, -shell_snes_mf, -shell_snes_test_jacobian or PETSc's line searches";
+        c.refused = msg.str();
+        SETERRQ(s.comm_, PETSC_ERR_SUP, "%s", c.refused.c_str());
+      }
     }
     try {
       s.internal(c.fint, false, 1, 0);
@@ -239,6 +242,13 @@ PetscErrorCode Solver::setup_ts() {
   PetscCall(TSGetType(ts_, &type));
   if (std::string(type) != TSALPHA2)
     throw Error(std::string("-shell_ts_type ") + type + ": the TS dynamic driver (-shell_dynamic ts) is " + TSALPHA2 + " only");
+  {
+    SNESLineSearchType lt;
+    PetscCall(SNESLineSearchGetType(ls, &lt));
+    if (std::string(lt) != SNESLINESEARCHSHELL)
+      throw Error(std::string("-shell_snes_linesearch_type ") + lt + ": the TS dynamic driver (-shell_dynamic ts) applies " +
+                  "every Newton correction itself (rotations composed) in its own line search; allowed: shell (the default)");
+  }
   PetscFunctionReturn(0);
 }
 
@@ -260,6 +270,7 @@ SolveInfo Solver::ts_step(const std::vector<double> &fe, const std::vector<doubl
   c.fe = &fe, c.pv = &pv;
   c.inc.assign(ndof_, 0.0);
   c.linear_failure.clear();
+  c.refused.clear();
   c.negligible = false;
   c.start_phase = false;
   SNESConvergedReason reason = SNES_CONVERGED_ITERATING;
@@ -288,7 +299,9 @@ SolveInfo Solver::ts_step(const std::vector<double> &fe, const std::vector<doubl
     if (ts_reason >= 0) PetscCall(TSMonitor(ts_, step, time_ + dyn.dt, ts_x_));  // -shell_ts_monitor (TSStep has none)
     PetscFunctionReturn(0);
   };
-  petsc_check(run(), "TSStep");
+  const PetscErrorCode ierr = run();
+  if (ierr && !c.refused.empty()) throw Error(c.refused);
+  petsc_check(ierr, "TSStep");
   if (ts_reason < 0 || reason <= 0) {
     if (!c.linear_failure.empty()) throw Error(c.linear_failure);
     std::ostringstream s;

@@ -211,3 +211,40 @@ TEST(ShellDynamicDrivers, UnknownDriverIsRefused) {
   }
   PetscOptionsClearValue(NULL, "-shell_dynamic");
 }
+
+// The TS driver applies every Newton correction to the solver's configuration itself: PETSc's line searches are
+// refused when the solver is made, and a residual asked at another point (here PETSc's Jacobian test, which
+// evaluates it at perturbed unknowns) stops the step with the options named.
+TEST(ShellDynamicDrivers, TsRefusesWhatBypassesItsUpdate) {
+  Problem p = cantilever(0.2, 0.02, 0.002, 7e10, 0.0, 4, 1);
+  p.density = 2700;
+  add_tip_load(p, UZ, 1.0);
+  PetscOptionsSetValue(NULL, "-shell_dynamic", "ts");
+  PetscOptionsSetValue(NULL, "-shell_snes_linesearch_type", "bt");
+  try {
+    Solver s(p, PETSC_COMM_WORLD);
+    ADD_FAILURE() << "no error for -shell_snes_linesearch_type bt with -shell_dynamic ts";
+  } catch (const Error &e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("-shell_snes_linesearch_type bt"), std::string::npos) << m;
+    EXPECT_NE(m.find("-shell_dynamic ts"), std::string::npos) << m;
+    EXPECT_NE(m.find("allowed: shell"), std::string::npos) << m;
+  }
+  PetscOptionsClearValue(NULL, "-shell_snes_linesearch_type");
+  PetscOptionsSetValue(NULL, "-shell_snes_test_jacobian", NULL);
+  PetscOptionsSetValue(NULL, "-shell_snes_test_jacobian_view", "ascii:/dev/null");  // its report is not needed
+  {
+    Solver s(p, PETSC_COMM_WORLD);
+    try {
+      s.advance(1e-4);
+      ADD_FAILURE() << "no error for -shell_snes_test_jacobian with -shell_dynamic ts";
+    } catch (const Error &e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("-shell_dynamic ts"), std::string::npos) << m;
+      EXPECT_NE(m.find("-shell_snes_test_jacobian"), std::string::npos) << m;
+    }
+  }
+  PetscOptionsClearValue(NULL, "-shell_snes_test_jacobian");
+  PetscOptionsClearValue(NULL, "-shell_snes_test_jacobian_view");
+  PetscOptionsClearValue(NULL, "-shell_dynamic");
+}
