@@ -43,4 +43,4 @@ linear solver (MUMPS LU); ts = -shell_dynamic ts. The problems (ts_vs_native.cpp
 $tables
 "
 echo "$table"
-echo "$table" >> "$top/bench/results.md"
+printf "\n%s\n" "$table" >> "$top/bench/results.md"
