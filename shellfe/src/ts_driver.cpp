@@ -241,13 +241,15 @@ PetscErrorCode Solver::setup_ts() {
   PetscCall(TSSetFromOptions(ts_));  // also the SNES's and the KSP's options (same prefix)
   PetscCall(TSGetType(ts_, &type));
   if (std::string(type) != TSALPHA2)
-    throw Error(std::string("-shell_ts_type ") + type + ": the TS dynamic driver (-shell_dynamic ts) is " + TSALPHA2 + " only");
+    throw Error(std::string("-shell_ts_type ") + type + ": the TS dynamic driver (-shell_dynamic ts) is " + TSALPHA2 +
+                " only");
   {
     SNESLineSearchType lt;
     PetscCall(SNESLineSearchGetType(ls, &lt));
     if (std::string(lt) != SNESLINESEARCHSHELL)
-      throw Error(std::string("-shell_snes_linesearch_type ") + lt + ": the TS dynamic driver (-shell_dynamic ts) applies " +
-                  "every Newton correction itself (rotations composed) in its own line search; allowed: shell (the default)");
+      throw Error(std::string("-shell_snes_linesearch_type ") + lt +
+                  ": the TS dynamic driver (-shell_dynamic ts) applies every Newton correction itself (rotations "
+                  "composed) in its own line search; allowed: shell (the default)");
   }
   PetscFunctionReturn(0);
 }

@@ -166,14 +166,16 @@ static void decay_and_period(const TipHistory &h, double *ratio, double *period)
 // damping (rho_inf = 0.5, 0.8) the released cantilever's tip history, its amplitude decay and its period must agree
 // to round-off, linear and co-rotational (a large deflection), also for a run switched from one driver to the
 // other in the middle through save_state / restore_state. Measured: tip histories within 1.2e-10 of the amplitude
-// (linear: one Newton iteration per step, so the drivers differ by the round-off of the linear solve of the
-// differently scaled operator, see ts_driver.cpp) and 6e-13 (nonlinear: Newton converges both onto one solution). The decay itself is checked against the native driver
+// (linear: one Newton iteration per step, so the last-bit differences of the drivers' arithmetic pass through one
+// solve of the ill-conditioned operator per step, doc/shellfe.md) and 1.6e-12 (nonlinear: Newton converges both
+// onto one solution). The decay itself is checked against the native driver
 // only (both are the scheme's own damping; the period is checked against beam theory above).
 TEST(ShellDynamicDrivers, TsAgreesWithNativeWithNumericalDamping) {
   for (bool nonlinear : {false, true})
     for (double rho_inf : {0.5, 0.8}) {
       const int steps = nonlinear ? 240 : 400;  // 3 / 5 periods
-      const TipHistory n = tip_history("native", nonlinear, rho_inf, steps), t = tip_history("ts", nonlinear, rho_inf, steps);
+      const TipHistory n = tip_history("native", nonlinear, rho_inf, steps);
+      const TipHistory t = tip_history("ts", nonlinear, rho_inf, steps);
       const TipHistory sw = tip_history("native", nonlinear, rho_inf, steps, steps / 2);
       double rn, pn, rt, pt;
       decay_and_period(n, &rn, &pn);
@@ -183,7 +185,8 @@ TEST(ShellDynamicDrivers, TsAgreesWithNativeWithNumericalDamping) {
         std::printf("%s rho_inf %.1f, %d steps: amplitude ratio native %.12f ts %.12f, period native %.9e ts %.9e s; "
                     "tip history max difference / amplitude %.1e (switched in the middle %.1e); Newton iterations "
                     "native %d ts %d\n",
-                    nonlinear ? "nonlinear" : "linear", rho_inf, steps, rn, rt, pn, pt, dh, ds, n.iterations, t.iterations);
+                    nonlinear ? "nonlinear" : "linear", rho_inf, steps, rn, rt, pn, pt, dh, ds, n.iterations,
+                    t.iterations);
       EXPECT_GT(rn, 0.0);
       EXPECT_LT(rn, 1.0);  // the scheme damps
       EXPECT_NEAR(rt / rn, 1.0, 1e-9);
