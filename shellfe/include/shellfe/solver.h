@@ -79,7 +79,9 @@ class Solver {
   // the starting point of the next one (the converged answer is the same within tol). No-op without a previous
   // increment (first solve, after restore_state or apply_rigid_motion).
   void predict(double s);
-  // One implicit generalized-alpha step (Chung & Hulbert 1993) of length dt with the current targets.
+  // One implicit generalized-alpha step (Chung & Hulbert 1993) of length dt with the current targets: the
+  // hand-written Newton (default) or, with -shell_dynamic ts, one TSStep of a PETSc TS TSALPHA2 (the same equations
+  // and state; doc/shellfe.md, "The dynamic drivers").
   SolveInfo advance(double dt);
   double time() const { return time_; }
 
