@@ -14,8 +14,10 @@ declare -A vars=(
   [all_walls_frictionless]="-var fric_wall 0 -var fric_base 0"
   [plates_1mm]="-var t_plate 1.0e-3"
   [half_speed]="-var v_head 0.025"
+  [bottoms_at_base]="-var ext_bottom 0"
+  [plate_friction_0.3]="-var fric_plate 0.3"
 )
-cases=("$@"); [ ${#cases[@]} -gt 0 ] || cases=(defaults walls_frictionless all_walls_frictionless plates_1mm half_speed)
+cases=("$@"); [ ${#cases[@]} -gt 0 ] || cases=(defaults walls_frictionless all_walls_frictionless plates_1mm half_speed bottoms_at_base plate_friction_0.3)
 for c in "${cases[@]}"; do
   [ -n "${vars[$c]+set}" ] || { echo "run_shape.sh: unknown case '$c' (allowed: ${!vars[*]})" >&2; exit 2; }
   d="$out/$c"
