@@ -65,6 +65,20 @@ std::string Solver::linear_solve_failure(KSPConvergedReason reason, double relre
   return "";
 }
 
+PetscErrorCode Solver::record_linear_solve(KSP ksp, Vec b, Vec x, std::string *failure, std::string *ksp_reason) {
+  KSPConvergedReason reason;
+  double relres;
+  FactorStatus factor;
+  PetscReal xn;
+  PetscFunctionBeginUser;
+  PetscCall(linear_solve_measures(ksp, b, x, &reason, &relres, &factor));
+  PetscCall(VecNorm(x, NORM_INFINITY, &xn));
+  const std::string found = linear_solve_failure(reason, relres, factor, std::isfinite(xn));
+  if (!found.empty() && failure->empty()) *failure = found;
+  *ksp_reason = KSPConvergedReasons[reason];
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode Solver::petsc_solve(const std::vector<double> &rhs, std::vector<double> &dx, KSPConvergedReason *reason,
                                    double *relres, FactorStatus *factor) {
   PetscScalar *b;

@@ -195,18 +195,11 @@ struct SnesCallbacks {
     const double scale_u = s.model_scale();
     if (s.verbose_ && s.rank_ == 0)
       std::printf("shellfe:   snes %d  relative residual %.3e  constraint gap %.3e\n", (int)it, c.residual, c.gap);
-    if (!c.linear_failure.empty()) {
-      *reason = SNES_DIVERGED_LINEAR_SOLVE;
-      PetscFunctionReturn(0);
-    }
-    if (!std::isfinite(c.residual)) {
-      *reason = SNES_DIVERGED_FNORM_NAN;
-      PetscFunctionReturn(0);
-    }
+    const bool stopped = !c.linear_failure.empty() || !std::isfinite(c.residual);  // the same on every rank
     // the round-off floor: the last correction (x, after the rebase the step of this iteration) below 1e-10 of
     // the displacement scale, not counting the first correction
     bool negligible = false;
-    if (it >= 2 && !taken_back) {
+    if (!stopped && it >= 2 && !taken_back) {
       Vec x;
       const PetscScalar *a;
       double dmax = 0, umax = 0;
@@ -219,13 +212,8 @@ struct SnesCallbacks {
       for (const Vec3 &u : s.u_) umax = std::max(umax, u.cwiseAbs().maxCoeff());
       negligible = dmax <= 1e-10 * std::max(umax, 1e-9 * scale_u);
     }
-    const double tol = s.problem_.analysis.tol;
-    if ((c.residual <= tol || c.residual == 0 || (negligible && c.residual <= 1e-5)) && c.gap <= 1e-12 * scale_u)
-      *reason = SNES_CONVERGED_FNORM_ABS;
-    else if (it >= maxit)
-      *reason = SNES_DIVERGED_MAX_IT;
-    else if (c.residual > 1e12)
-      *reason = SNES_DIVERGED_DTOL;
+    *reason = detail::newton_verdict(!c.linear_failure.empty(), c.residual, c.residual == 0, negligible,
+                                     s.problem_.analysis.tol, c.gap, 1e-12 * scale_u, it, maxit);
     PetscFunctionReturn(0);
   }
 
@@ -233,17 +221,8 @@ struct SnesCallbacks {
   // SNES at its next convergence test with the same message.
   static PetscErrorCode post_solve(KSP ksp, Vec b, Vec x, void *ctx) {
     Solver &s = *static_cast<Solver *>(ctx);
-    Solver::SnesContext &c = *s.snes_ctx_;
-    KSPConvergedReason reason;
-    double relres;
-    Solver::FactorStatus factor;
-    PetscReal xn;
     PetscFunctionBeginUser;
-    PetscCall(Solver::linear_solve_measures(ksp, b, x, &reason, &relres, &factor));
-    PetscCall(VecNorm(x, NORM_INFINITY, &xn));
-    const std::string failure = Solver::linear_solve_failure(reason, relres, factor, std::isfinite(xn));
-    if (!failure.empty() && c.linear_failure.empty()) c.linear_failure = failure;
-    c.ksp_reason = KSPConvergedReasons[reason];
+    PetscCall(Solver::record_linear_solve(ksp, b, x, &s.snes_ctx_->linear_failure, &s.snes_ctx_->ksp_reason));
     PetscFunctionReturn(0);
   }
 };

@@ -39,6 +39,20 @@ void set_mumps_null_pivot_threshold(KSP ksp, double cntl3);
 // once by the first Solver (solver.cpp), used by the assembly (assembly.cpp).
 extern PetscLogEvent ev_force, ev_tangent, ev_spring_refresh;
 
+// The verdict of the PETSc drivers' convergence tests (snes_driver.cpp, ts_driver.cpp), the hand-written Newton's
+// rules: a failed linear solve or a non-finite residual stops the iteration; converged when the relative residual
+// is at tol, exactly zero, or below 1e-5 with a correction under the round-off floor (negligible), and the
+// constraint gap within gap_tol; else too many iterations, or diverging above 1e12.
+inline SNESConvergedReason newton_verdict(bool linear_failed, double residual, bool exact, bool negligible,
+                                          double tol, double gap, double gap_tol, PetscInt it, PetscInt maxit) {
+  if (linear_failed) return SNES_DIVERGED_LINEAR_SOLVE;
+  if (!std::isfinite(residual)) return SNES_DIVERGED_FNORM_NAN;
+  if ((residual <= tol || exact || (negligible && residual <= 1e-5)) && gap <= gap_tol) return SNES_CONVERGED_FNORM_ABS;
+  if (it >= maxit) return SNES_DIVERGED_MAX_IT;
+  if (residual > 1e12) return SNES_DIVERGED_DTOL;
+  return SNES_CONVERGED_ITERATING;
+}
+
 }  // namespace detail
 
 // Generalized-alpha coefficients and the start-of-step state (Chung & Hulbert 1993, J. Appl. Mech. 60:371): set by

@@ -169,21 +169,8 @@ struct TsCallbacks {
     PetscCall(SNESGetTolerances(snes, &atol, &rtol, &stol, &maxit, &maxf));
     if (s.verbose_ && s.rank_ == 0)
       std::printf("shellfe:   ts newton %d  relative residual %.3e  constraint gap %.3e\n", (int)it, c.residual, c.gap);
-    if (!c.linear_failure.empty()) {
-      *reason = SNES_DIVERGED_LINEAR_SOLVE;
-      PetscFunctionReturn(0);
-    }
-    if (!std::isfinite(c.residual)) {
-      *reason = SNES_DIVERGED_FNORM_NAN;
-      PetscFunctionReturn(0);
-    }
-    const double tol = s.problem_.analysis.tol;
-    if ((c.residual <= tol || c.rn2 == 0 || (c.negligible && c.residual <= 1e-5)) && c.gap <= 1e-12 * s.model_scale())
-      *reason = SNES_CONVERGED_FNORM_ABS;
-    else if (it >= maxit)
-      *reason = SNES_DIVERGED_MAX_IT;
-    else if (c.residual > 1e12)
-      *reason = SNES_DIVERGED_DTOL;
+    *reason = detail::newton_verdict(!c.linear_failure.empty(), c.residual, c.rn2 == 0, c.negligible,
+                                     s.problem_.analysis.tol, c.gap, 1e-12 * s.model_scale(), it, maxit);
     PetscFunctionReturn(0);
   }
 
@@ -191,17 +178,8 @@ struct TsCallbacks {
   // next convergence test with the same message.
   static PetscErrorCode post_solve(KSP ksp, Vec b, Vec x, void *ctx) {
     Solver &s = *static_cast<Solver *>(ctx);
-    Solver::TsContext &c = *s.ts_ctx_;
-    KSPConvergedReason reason;
-    double relres;
-    Solver::FactorStatus factor;
-    PetscReal xn;
     PetscFunctionBeginUser;
-    PetscCall(Solver::linear_solve_measures(ksp, b, x, &reason, &relres, &factor));
-    PetscCall(VecNorm(x, NORM_INFINITY, &xn));
-    const std::string failure = Solver::linear_solve_failure(reason, relres, factor, std::isfinite(xn));
-    if (!failure.empty() && c.linear_failure.empty()) c.linear_failure = failure;
-    c.ksp_reason = KSPConvergedReasons[reason];
+    PetscCall(Solver::record_linear_solve(ksp, b, x, &s.ts_ctx_->linear_failure, &s.ts_ctx_->ksp_reason));
     PetscFunctionReturn(0);
   }
 };

@@ -184,6 +184,9 @@ class Solver {
                                               FactorStatus *factor);
   static std::string linear_solve_failure(KSPConvergedReason reason, double relres, const FactorStatus &factor,
                                           bool finite);
+  // The PETSc drivers' KSP post-solve hook: runs the checks on the solve just made; the first failure's message
+  // is kept in *failure (for the driver's next convergence test), the KSP reason's name in *ksp_reason.
+  static PetscErrorCode record_linear_solve(KSP ksp, Vec b, Vec x, std::string *failure, std::string *ksp_reason);
   PetscErrorCode petsc_solve(const std::vector<double> &rhs, std::vector<double> &dx, KSPConvergedReason *reason,
                              double *relres, FactorStatus *factor);
   void check_comm_consistency(double v) const;
