@@ -53,8 +53,10 @@ ap.add_argument('--law', choices=('ours', 'native'), default='ours',
                 help='ours: kn, ks, kr and the moment limit of every contact set to in.triaxial\'s (default); '
                      'native: YADE\'s own radius rules, equal to ours only for equal radii (for measuring the '
                      'mapping\'s effect)')
-ap.add_argument('--fix-every', type=int, default=20,
-                help='steps between two passes that give new contacts our stiffnesses (default 20)')
+ap.add_argument('--fix-every', type=int, default=1,
+                help='steps between two passes that give new contacts our stiffnesses (default 1: every step; '
+                     'the lag of 20 steps used before 2026-12-21 lowered the angle at 10 %% by 0.4 deg, '
+                     'bench/peer_yade/README.md)')
 ap.add_argument('--servo-every', type=int, default=5,
                 help='steps between two servo updates (gain scaled by it, as fix servo/periodic every N); default 5')
 ap.add_argument('--verlet', type=float, default=0.2,
