@@ -25,14 +25,6 @@ namespace {
 
 using namespace shelltest;
 
-int count(const char *event) {
-  PetscLogEvent id;
-  PetscEventPerfInfo info;
-  if (PetscLogEventGetId(event, &id)) return 0;
-  if (PetscLogEventGetPerfInfo(0, id, &info)) return 0;  // main stage: everything so far
-  return info.count;
-}
-
 struct Driver {
   const char *name;
   std::vector<std::pair<const char *, const char *>> options;
@@ -123,7 +115,7 @@ int run(int n_solves, const std::string &only) {
       for (const auto &o : d.options) PetscCall(PetscOptionsSetValue(NULL, o.first, o.second));
       std::vector<std::vector<Vec3>> u;
       int its = 0, solves = 0;
-      const int tan0 = count("ShellTangent"), lu0 = count("MatLUFactorNum");
+      const int tan0 = petsc_event_count("ShellTangent"), lu0 = petsc_event_count("MatLUFactorNum");
       double wall = 0;
       try {
         Solver s(c.problem, PETSC_COMM_WORLD);
@@ -147,7 +139,8 @@ int run(int n_solves, const std::string &only) {
       if (shelltest::rank() == 0)
         std::printf("snes_vs_newton case=%s driver=%s solves=%d newton_its=%d tangents=%d factorisations=%d "
                     "ms_per_solve=%.3f rel_diff=%.2e\n",
-                    c.name.c_str(), d.name, solves, its, count("ShellTangent") - tan0, count("MatLUFactorNum") - lu0,
+                    c.name.c_str(), d.name, solves, its, petsc_event_count("ShellTangent") - tan0,
+                    petsc_event_count("MatLUFactorNum") - lu0,
                     1e3 * wall / std::max(solves, 1), umax > 0 ? diff / umax : diff);
     }
   }

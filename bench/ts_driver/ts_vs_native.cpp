@@ -24,14 +24,6 @@ namespace {
 
 using namespace shelltest;
 
-int count(const char *event) {
-  PetscLogEvent id;
-  PetscEventPerfInfo info;
-  if (PetscLogEventGetId(event, &id)) return 0;
-  if (PetscLogEventGetPerfInfo(0, id, &info)) return 0;  // main stage: everything so far
-  return info.count;
-}
-
 struct Case {
   std::string name;
   Problem problem;
@@ -61,14 +53,14 @@ Result run_case(const Case &c, const char *driver, int steps, double dt) {
   PetscOptionsClearValue(NULL, "-shell_dynamic");
   s.solve_static(c.problem.analysis.nonlinear ? 4 : 1);
   s.set_load_factor(0.0);
-  const int lu0 = count("MatLUFactorNum");
+  const int lu0 = petsc_event_count("MatLUFactorNum");
   const double t0 = MPI_Wtime();
   for (int k = 0; k < steps; ++k) {
     r.its += s.advance(dt).iterations;
     r.u.push_back(s.displacements());
   }
   r.ms = 1e3 * (MPI_Wtime() - t0) / steps;
-  r.factorisations = count("MatLUFactorNum") - lu0;
+  r.factorisations = petsc_event_count("MatLUFactorNum") - lu0;
   return r;
 }
 

@@ -210,23 +210,26 @@ void Solver::setup_petsc() {
     PetscBool predictor = tangent_reuse_ > 0 ? PETSC_TRUE : PETSC_FALSE;
     PetscCall(PetscOptionsGetBool(NULL, "shell_", "-predictor", &predictor, NULL));
     predictor_ = predictor;
+    // -shell_OPTION: the hand-written driver (value native, the default) or PETSc's (value petsc); true for PETSc's
+    const auto petsc_driver = [](const char *option, const std::string &native, const std::string &petsc,
+                                 const char *unknown) {
+      char value[32] = {0};
+      native.copy(value, sizeof value - 1);
+      petsc_check(PetscOptionsGetString(NULL, "shell_", (std::string("-") + option).c_str(), value, sizeof value, NULL),
+                  option);
+      const std::string v = value;
+      if (v != native && v != petsc) throw Error(std::string("-shell_") + option + " " + v + ": " + unknown);
+      return v == petsc;
+    };
     // the static driver: the hand-written Newton (default) or PETSc's SNES (snes_driver.cpp)
-    char driver[32] = "newton";
-    PetscCall(PetscOptionsGetString(NULL, "shell_", "-nonlinear", driver, sizeof driver, NULL));
-    const std::string d = driver;
-    if (d != "newton" && d != "snes")
-      throw Error("-shell_nonlinear " + d + ": unknown static driver; allowed: newton (the hand-written Newton, default) "
-                  "or snes (PETSc SNES, options -shell_snes_...)");
-    use_snes_ = d == "snes";
+    use_snes_ = petsc_driver("nonlinear", "newton", "snes",
+                             "unknown static driver; allowed: newton (the hand-written Newton, default) or snes "
+                             "(PETSc SNES, options -shell_snes_...)");
     if (use_snes_) PetscCall(setup_snes());
     // the dynamic driver: the hand-written generalized-alpha Newton (default) or PETSc's TS TSALPHA2 (ts_driver.cpp)
-    char dynamic[32] = "native";
-    PetscCall(PetscOptionsGetString(NULL, "shell_", "-dynamic", dynamic, sizeof dynamic, NULL));
-    const std::string dd = dynamic;
-    if (dd != "native" && dd != "ts")
-      throw Error("-shell_dynamic " + dd + ": unknown dynamic driver; allowed: native (the hand-written generalized-alpha "
-                  "step, default) or ts (PETSc TS of type alpha2, options -shell_ts_...)");
-    use_ts_ = dd == "ts";
+    use_ts_ = petsc_driver("dynamic", "native", "ts",
+                           "unknown dynamic driver; allowed: native (the hand-written generalized-alpha step, "
+                           "default) or ts (PETSc TS of type alpha2, options -shell_ts_...)");
     if (use_ts_) PetscCall(setup_ts());
     PetscFunctionReturn(0);
   };

@@ -69,6 +69,15 @@ class StaticDriverTest : public ::testing::TestWithParam<const char *> {
   void TearDown() override { PetscOptionsClearValue(NULL, "-shell_nonlinear"); }
 };
 
+// How often the PETSc log event EVENT ran so far (main stage; 0 if unknown): factorisations, tangents, ...
+inline int petsc_event_count(const char *event) {
+  PetscLogEvent id;
+  PetscEventPerfInfo info;
+  if (PetscLogEventGetId(event, &id)) return 0;
+  if (PetscLogEventGetPerfInfo(0, id, &info)) return 0;
+  return info.count;
+}
+
 inline int rank() {
   int r;
   MPI_Comm_rank(MPI_COMM_WORLD, &r);
