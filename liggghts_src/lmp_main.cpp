@@ -4,6 +4,8 @@
 #include <mpi.h>
 
 #include <cstdio>
+#include <cstring>
+#include <vector>
 
 #include "launch.h"
 
@@ -20,15 +22,30 @@ extern "C" int MPI_Finalize() {
   return PMPI_Finalize();
 }
 
+// `-screen none` (or `-sc none`) becomes `-screen /dev/null`: libliggghts 3.8 prints to rank 0's screen without
+// checking it, for example when a mesh file is read (InputMeshTri::meshtrifile), so a run without a screen ended
+// in a segmentation fault at its first mesh wall. /dev/null is the same silence, with a stream to write to.
+static std::vector<char *> screen_none_to_dev_null(int argc, char **argv) {
+  static char dev_null[] = "/dev/null";
+  std::vector<char *> args(argv, argv + argc);
+  for (int i = 1; i + 1 < argc; ++i) {
+    const bool screen = std::strcmp(argv[i], "-screen") == 0 || std::strcmp(argv[i], "-sc") == 0;
+    if (screen && std::strcmp(argv[i + 1], "none") == 0) args[i + 1] = dev_null;
+  }
+  args.push_back(nullptr);
+  return args;
+}
+
 int main(int argc, char **argv) {
   MPI_Init(&argc, &argv);
+  std::vector<char *> args = screen_none_to_dev_null(argc, argv);
   // Line-buffered screen output: libliggghts' error->one() ends with MPI_Abort, which discards a fully
   // buffered stdout, so its "ERROR on proc N: ..." would never reach the user (seen with the stock binary).
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   dspile::register_contact_styles();
   int status = 0;
   try {
-    LAMMPS_NS::LAMMPS lammps(argc, argv, dspile::coupling::dem_communicator());
+    LAMMPS_NS::LAMMPS lammps(argc, args.data(), dspile::coupling::dem_communicator());
     dspile::register_all_styles(&lammps);
     lammps.input->file();
   } catch (const dspile::RunStopRequest &stop) {

@@ -4,3 +4,6 @@ if(LIGGGHTS_EXECUTABLE)
     OPTIONS --stock=${LIGGGHTS_EXECUTABLE} PROCESSORS 2 LABELS reliability)
   set_tests_properties(reliability_identical_runs PROPERTIES TIMEOUT 900)
 endif()
+# `-screen none` with an input that reads a mesh (libliggghts 3.8 writes to the missing screen there).
+dspile_add_pytest(NAME reliability_screen_none FILE ${CMAKE_CURRENT_SOURCE_DIR}/check_screen_none.py
+  LABELS reliability quick)
