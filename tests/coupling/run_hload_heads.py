@@ -11,8 +11,9 @@ Checked against what the run cannot set for itself:
 - the load (the contact forces between the left plate and the loading particles) is positive and rises with the
   head displacement;
 - the heads are not held in rotation: the left head turns about Y (a guided head keeps ry = 0).
-Bad input: `head` out of its values, a head effect or `head_z held` with head particles stop before the
-preparation, naming the variable, the value and what is allowed.
+Bad input: `head` out of its values, a head effect or `head_z held` with head particles, and a rotational head
+spring (eff_head_rot) with `head_rot free` stop before the preparation, naming the variable, the value and what is
+allowed.
 
 usage: python3 -m pytest run_hload_heads.py [--particles N (800)] [--d-end m (0.002): travel of the loading
        particles]   (lmp, shellfe, mpiexec, sources from DSPILE_*)
@@ -110,7 +111,9 @@ BAD = {'head_unknown': (['-var', 'head', 'ideal'], ['ERROR', 'variable head = id
        'head_frame': (['-var', 'head', 'particles', '-var', 'eff_frame', '0.01'],
                       ['ERROR', 'eff_frame = 0.01', 'allowed: 0 with head particles']),
        'head_z_held': (['-var', 'head', 'particles', '-var', 'head_z', 'held'],
-                       ['ERROR', 'variable head_z = held', 'allowed: free with head particles'])}
+                       ['ERROR', 'variable head_z = held', 'allowed: free with head particles']),
+       'head_rot_free_spring': (['-var', 'head_rot', 'free', '-var', 'eff_head_rot', '0.01'],
+                                ['ERROR', 'variable eff_head_rot = 0.01 with head_rot free', 'allowed: eff_head_rot 0'])}
 
 
 @pytest.fixture(scope='module')
