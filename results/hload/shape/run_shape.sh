@@ -16,8 +16,18 @@ declare -A vars=(
   [half_speed]="-var v_head 0.025"
   [bottoms_at_base]="-var ext_bottom 0"
   [plate_friction_0.3]="-var fric_plate 0.3"
+  [bottoms_pinned]="-var plate_bottom pin"
+  [bottoms_pinned_at_base]="-var plate_bottom pin -var ext_bottom 0"
+  [heads_free]="-var head_rot free"
+  [heads_free_bottoms_pinned]="-var head_rot free -var plate_bottom pin"
+  [particles_bottoms_pinned]="-var head particles -var plate_bottom pin"
+  [heads_free_ext_top_5mm]="-var head_rot free -var ext_top 0.005"
+  [heads_free_ext_top_10mm]="-var head_rot free -var ext_top 0.010"
+  [heads_free_ext_top_15mm]="-var head_rot free -var ext_top 0.015"
 )
-cases=("$@"); [ ${#cases[@]} -gt 0 ] || cases=(defaults walls_frictionless all_walls_frictionless plates_1mm half_speed bottoms_at_base plate_friction_0.3)
+cases=("$@"); [ ${#cases[@]} -gt 0 ] || cases=(defaults walls_frictionless all_walls_frictionless plates_1mm half_speed bottoms_at_base plate_friction_0.3
+  bottoms_pinned bottoms_pinned_at_base heads_free heads_free_bottoms_pinned particles_bottoms_pinned
+  heads_free_ext_top_5mm heads_free_ext_top_10mm heads_free_ext_top_15mm)
 for c in "${cases[@]}"; do
   [ -n "${vars[$c]+set}" ] || { echo "run_shape.sh: unknown case '$c' (allowed: ${!vars[*]})" >&2; exit 2; }
   d="$out/$c"
