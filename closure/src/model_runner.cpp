@@ -39,12 +39,6 @@ void remove_folder(const std::string& p) {
   fs::remove_all(p, ec);
 }
 
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 std::string tail_of(const std::string& path, size_t n) {
   std::ifstream in(path);
   std::ostringstream ss;
@@ -62,6 +56,12 @@ bool same_value(const std::string& a, const std::string& b) {
 }
 
 }  // namespace
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
 
 std::string format_number(double v) {
   char buf[64];

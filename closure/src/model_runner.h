@@ -55,4 +55,7 @@ class ModelRunner {
 
 std::string format_number(double v);
 
+// s in single quotes for /bin/sh, its own single quotes escaped: a path with spaces or quotes stays one word.
+std::string shell_quote(const std::string& s);
+
 }  // namespace closure

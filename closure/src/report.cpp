@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "closure_error.h"
+#include "model_runner.h"
 #include "shown_path.h"
 
 namespace closure {
@@ -233,8 +234,8 @@ void write_report(const std::string& out_dir, const Setup& setup, const Measured
   rs.close();
 
   if (!setup.plot_script.empty()) {
-    const std::string cmd = setup.python + " '" + setup.plot_script + "' '" + out_dir + "' > '" + out_dir +
-                            "/plot.log' 2>&1";
+    const std::string cmd = setup.python + " " + shell_quote(setup.plot_script) + " " + shell_quote(out_dir) +
+                            " > " + shell_quote(out_dir + "/plot.log") + " 2>&1";
     if (std::system(cmd.c_str()) != 0)
       std::fprintf(stderr, "warning: the figure script failed, see %s/plot.log\n", out_dir.c_str());
   }

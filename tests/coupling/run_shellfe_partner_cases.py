@@ -28,6 +28,7 @@ usage: python3 -m pytest run_shellfe_partner_cases.py   (lmp, shellfe and mpiexe
 DSPILE_MPIEXEC)
 A run that does not end within 120 s is a failure (a hang), not a timing assertion.
 """
+import csv
 import os
 
 import pytest
@@ -85,7 +86,9 @@ def thermo_values(text):
 
 
 def reactions_csv(path):
-    rows = [l.strip().split(',') for l in open(path) if l.strip()]
+    """shellfe's plate_reactions.csv: the header's names, and the rows as lists of floats"""
+    with open(path, newline='') as f:
+        rows = [r for r in csv.reader(f) if r]
     return rows[0], [[float(x) for x in r] for r in rows[1:]]
 
 
