@@ -9,6 +9,7 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 top=$(cd "$here/.." && pwd)
 source "$top/scripts/env.sh"
+source "$top/bench/lib/machine.sh"   # bench_machine
 N=${1:-8000}; steps=${2:-20000}; np=${3:-2}
 lmp="$top/build/lmp"
 work=$(mktemp -d)
@@ -50,7 +51,7 @@ pb=$(best "${pt[builtin]}"); pr=$(best "${pt[rrlinear]}"); pl=$(best "${pt[lammp
 pratio_f=$(python3 -c "print(f'{min($pb,$pl)/$pr:.3f}')")
 
 breakdown=$(sed -n '/^Pair  *time/,/^Other/p' "$work/last.rrlinear" | sed 's/^/    /')
-machine="$(uname -n), ${DSPILE_CORES:-$(nproc --all)} cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
+machine="$(bench_machine)"
 table="### contact kernel, $(date -u +%F) on $machine
 N = $N particles, $steps steps, $np MPI ranks, dt 2e-6 s, skin 0.13 mm, newton off (best of 2 each, alternated)
 

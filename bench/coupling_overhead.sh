@@ -12,6 +12,7 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 top=$(cd "$here/.." && pwd)
 source "$top/scripts/env.sh"
+source "$top/bench/lib/machine.sh"   # bench_machine
 source "$here/lib/hload_run.sh"
 N=${1:-2000}; d_end=${2:-0.003}; np=${3:-2}; meshes=${4:-6x20 10x30 20x60 40x120}
 work=$(mktemp -d)
@@ -49,7 +50,7 @@ for mesh in $meshes; do
   fe_ms=$(hload_fe_solve_ms "$work/$name/stdout")
   rows+="| coupled to shellfe | $((w * h)) | $t | $(python3 -c "print(f'{$N*$steps/$t:.4g}')") | $(python3 -c "print(f'{$t_rigid/$t:.3f}')") | ${wait_ms:-?} | ${fe_ms:-?} |"$'\n'
 done
-machine="$(uname -n), ${DSPILE_CORES:-$(nproc)} cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
+machine="$(bench_machine)"
 table="### coupling overhead, $(date -u +%F) on $machine
 in.hload loading stage, N = $N (Toyoura x36), $steps steps to $d_end m, $np DEM ranks + 1 shellfe process,
 coupling every 50 steps

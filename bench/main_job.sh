@@ -9,6 +9,7 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 top=$(cd "$here/.." && pwd)
 source "$top/scripts/env.sh"
+source "$top/bench/lib/machine.sh"   # bench_machine
 out=${DSPILE_OUT:-$(mktemp -d)/hload}
 export DSPILE_OUT="$out"
 /usr/bin/time -v -o "$out.time" bash "$top/scripts/hload.sh" "$@" > "$out.stdout" 2>&1
@@ -24,7 +25,7 @@ best = min(rows, key=lambda r: abs(float(r['head_disp_mm']) - x))
 print(f"{float(best['load_N']):.1f} N at {float(best['head_disp_mm']):.2f} mm")
 PY
 }
-machine="$(uname -n), ${DSPILE_CORES:-$(nproc)} cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
+machine="$(bench_machine)"
 table="### main job, $(date -u +%F) on $machine
 scripts/hload.sh $* (inputs/in.hload, 10000 particles to 15 mm, 2 DEM ranks + 1 shellfe)
 

@@ -12,6 +12,8 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 top=$(cd "$here/.." && pwd)
 source "$top/scripts/env.sh"
+source "$top/bench/lib/machine.sh"   # bench_machine
+source "$top/bench/lib/hload_run.sh"  # the loop time and the partner figures from a run's log
 n=${1:-100000}; scale=${2:-9.75}; d_end=${3:-0.001}
 psd=toyoura_psd_x$scale
 [[ -f "$top/inputs/data/$psd.vars" ]] || { echo "scale_hload.sh: no inputs/data/$psd.vars (make it with" \
@@ -33,29 +35,28 @@ run() {
 # row TAG N: one markdown row of the run's figures
 row() {
   local out=$work/$1 log=$work/$1/log.liggghts
-  "$DSPILE_PYTHON" - "$log" "$out" "$2" <<'PY'
+  "$DSPILE_PYTHON" - "$log" "$out" "$2" "$(hload_loop_time "$log")" "$(hload_loop_steps "$log")" \
+    "$(hload_partner_wait_ms "$log")" "$(hload_fe_solve_ms "$out/stdout")" <<'PY'
 import glob, re, sys
 log, out, n = open(sys.argv[1]).read(), sys.argv[2], int(sys.argv[3])
-loops = re.findall(r'^Loop time of ([0-9.]+) on \d+ procs for (\d+) steps', log, re.M)
-prep = sum(float(t) for t, _ in loops[:-1])
-t_load, steps = float(loops[-1][0]), int(loops[-1][1])
+t_load, steps, wait, fe = float(sys.argv[4]), int(sys.argv[5]), sys.argv[6] or '-', sys.argv[7] or '-'
+loops = re.findall(r'^Loop time of ([0-9.]+) on', log, re.M)
+prep = sum(float(t) for t in loops[:-1])
 last = log[log.rindex('Loop time of'):]
 part = {k: float(v) for k, v in re.findall(r'^(Pair|Comm|Other) +time \(%\) = ([0-9.]+)', last, re.M)}
-cpl = re.findall(r'fix shell/couple: (\d+) exchanges.*?partner wait [0-9.]+ s \(([0-9.]+) ms', log)
-fe = re.findall(r'FE solves [0-9.]+ s \(([0-9.]+) ms', open(out + '/stdout').read())
 mem = re.findall(r'^Memory usage per processor = ([0-9.]+) Mbytes', log, re.M)
 rss = [int(re.search(r'Maximum resident set size \(kbytes\): (\d+)', open(f).read()).group(1)) / 1024
        for f in sorted(glob.glob(out + '/time.rank*'))]
 ms = 1e3 * t_load / steps
 print(f'| {n} | {prep:.0f} | {t_load:.1f} / {steps} | {ms:.2f} | {1e6 * ms / n:.3f} | '
-      f'{part["Pair"]:.1f} / {part["Comm"]:.1f} / {part["Other"]:.1f} | {cpl[-1][1] if cpl else "-"} / '
-      f'{fe[-1] if fe else "-"} | {" / ".join(f"{r:.0f}" for r in rss)} | {mem[-1] if mem else "-"} |')
+      f'{part["Pair"]:.1f} / {part["Comm"]:.1f} / {part["Other"]:.1f} | {wait} / {fe} | '
+      f'{" / ".join(f"{r:.0f}" for r in rss)} | {mem[-1] if mem else "-"} |')
 PY
 }
 
 run ref 10000 toyoura_psd_x21 4.0e-6
 run fine "$n" "$psd" "$dt"
-machine="$(uname -n), ${DSPILE_CORES:-$(nproc)} cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
+machine="$(bench_machine)"
 table="### hload at $n particles (x$scale, dt $dt s) beside the main job's 10000 (x21), $(date -u +%F) on $machine
 bench/scale_hload.sh $n $scale $d_end: in.hload to $d_end m, 2 DEM ranks + 1 shellfe, 2 x 300 elements, runs in $work
 

@@ -10,6 +10,7 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 top=$(cd "$here/.." && pwd)
 source "$top/scripts/env.sh"
+source "$top/bench/lib/machine.sh"   # bench_machine
 N0=${1:-2500}; steps=${2:-5000}
 lmp="$top/build/lmp"
 work=$(mktemp -d)
@@ -47,7 +48,7 @@ for np in 1 2 4; do
   t=$(run $np 2 2 1)
   rank_rows+="| $n10 | $np | $t | $(python3 -c "print(f'{$n10*$steps/$t:.4g}')") |"$'\n'
 done
-machine="$(uname -n), ${DSPILE_CORES:-$(nproc)} cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
+machine="$(bench_machine)"
 table="### scaling, $(date -u +%F) on $machine
 rrlinear + damping/local on a confined periodic packing (N0 = $N0 replicated), $steps steps
 

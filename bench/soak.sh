@@ -17,6 +17,7 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 top=$(cd "$here/.." && pwd)
 source "$top/scripts/env.sh"
+source "$top/bench/lib/machine.sh"   # bench_machine
 N=${1:-40000}; read -r vg_short vg_long <<<"${2:-100 300}"; every=${3:-10}
 lmp="$top/build/lmp"; shellfe="$top/build/shellfe/shellfe"
 py=${DSPILE_PYTHON:-python3}
@@ -61,7 +62,7 @@ for n in $vg_short $vg_long; do
   done
 done
 
-machine="$(uname -n), ${DSPILE_CORES:-$(nproc)} cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
+machine="$(bench_machine)"
 table="### soak, $(date -u +%F) on $machine
 bench/soak.sh: bench/in.soak, 49 grains (weight 5.034 mN) resting on one shellfe plate (20 x 20 x 0.5 mm, 81
 nodes, linear static), 1 DEM rank + 1 spawned shellfe, every $every steps, $N exchanges ($((N * every)) steps)

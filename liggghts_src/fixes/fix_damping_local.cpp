@@ -161,8 +161,9 @@ void FixDampingLocal::apply_damping() {
   force_reduced_ = false;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
+    const bool fluctuation = streaming && (mask[i] & stream_bits);  // damp v less the streaming velocity
     for (int k = 0; k < 3; k++) {
-      const double u = (streaming && (mask[i] & stream_bits))
+      const double u = fluctuation
                            ? v[i][k] - domain->h_ratelo[k] - rate_per_length[k] * (x[i][k] - domain->boxlo[k])
                            : v[i][k];
       const double damping = -alpha_ * std::fabs(f[i][k]) * sign_of(u);
