@@ -31,7 +31,7 @@ using namespace FixConst;
 namespace {
 
 const char *kSyntax =
-    "fix ID group checkpoint N PREFIX [keep K] [first yes|no] [signals yes|no] [poll P] [seconds T]";
+    "fix ID group checkpoint N PREFIX [keep K] [first yes|no] [signals yes|no] [poll P] [seconds T] [fresh yes|no]";
 
 bool parse_positive_int(const char *s, int &v) {
   char *end = nullptr;
@@ -47,6 +47,7 @@ bool parse_positive_int(const char *s, int &v) {
 FixCheckpoint::FixCheckpoint(LAMMPS *lmp, int narg, char **arg)
     : Fix(lmp, narg, arg), keep_(2), first_(false), period_(1), signals_(true), poll_(50), seconds_(0),
       last_time_(MPI_Wtime()) {
+  bool fresh = false;
   if (narg < 5)
     error->all(FLERR, (std::string("Illegal fix checkpoint command: N and PREFIX needed (syntax: ") + kSyntax + ")")
                           .c_str());
@@ -61,10 +62,10 @@ FixCheckpoint::FixCheckpoint(LAMMPS *lmp, int narg, char **arg)
                        "folder; " + dir.string() + " is not one)").c_str());
   for (int iarg = 5; iarg < narg; iarg += 2) {
     const std::string key = arg[iarg], v = iarg + 1 < narg ? arg[iarg + 1] : "";
-    if (key == "first" || key == "signals") {
+    if (key == "first" || key == "signals" || key == "fresh") {
       if (v != "yes" && v != "no")
         error->all(FLERR, ("Illegal fix checkpoint command: " + key + " = " + v + " (allowed: yes or no)").c_str());
-      (key == "first" ? first_ : signals_) = v == "yes";
+      (key == "first" ? first_ : key == "signals" ? signals_ : fresh) = v == "yes";
     } else if (key == "keep") {
       if (!parse_positive_int(v.c_str(), keep_))
         error->all(FLERR, ("Illegal fix checkpoint command: keep = " + v +
@@ -83,12 +84,19 @@ FixCheckpoint::FixCheckpoint(LAMMPS *lmp, int narg, char **arg)
       seconds_ = t;
     } else {
       error->all(FLERR, ("Illegal fix checkpoint command: keyword '" + key +
-                         "' (allowed: keep K, first yes|no, signals yes|no, poll P, seconds T; syntax: " + kSyntax +
-                         ")").c_str());
+                         "' (allowed: keep K, first yes|no, signals yes|no, poll P, seconds T, fresh yes|no; syntax: " +
+                         kSyntax + ")").c_str());
     }
   }
   // end_of_step runs every nevery steps: at every checkpoint step and, with signals or seconds, at every poll step
   nevery = polls() ? std::gcd(period_, poll_) : period_;
+  // fresh yes: a new run's series starts here. Checkpoints of an earlier run in the same folder would otherwise be
+  // taken for this run's (the newest step wins when resuming, and `keep` keeps the highest steps)
+  if (fresh && comm->me == 0) {
+    std::error_code ec;
+    for (const auto &f : checkpoint_files(true)) std::filesystem::remove(f.second, ec);
+  }
+  MPI_Barrier(world);
   if (signals_) dspile::StopSignalHandler::hold();
 }
 
@@ -172,21 +180,32 @@ std::string FixCheckpoint::write_checkpoint() {
   return file;
 }
 
-void FixCheckpoint::drop_old_checkpoints() const {
+std::vector<std::pair<long long, std::string>> FixCheckpoint::checkpoint_files(bool with_partial) const {
   const std::filesystem::path p(prefix_);
   const std::filesystem::path dir = p.parent_path().empty() ? std::filesystem::path(".") : p.parent_path();
-  const std::string head = p.filename().string() + "_", tail = ".restart";
-  std::vector<std::pair<long long, std::filesystem::path>> found;
+  const std::string head = p.filename().string() + "_";
+  std::vector<std::string> tails{".restart"};
+  if (with_partial) tails.emplace_back(".restart.tmp");
+  std::vector<std::pair<long long, std::string>> found;
   std::error_code ec;
   for (const auto &entry : std::filesystem::directory_iterator(dir, ec)) {
-    // PREFIX_<digits>.restart only (not the .tmp of a write in progress, nor another prefix)
+    // PREFIX_<digits> and one of the tails, not another prefix
     const std::string f = entry.path().filename().string();
-    if (f.size() <= head.size() + tail.size() || f.compare(0, head.size(), head) != 0 ||
-        f.compare(f.size() - tail.size(), tail.size(), tail) != 0)
-      continue;
-    const std::string step = f.substr(head.size(), f.size() - head.size() - tail.size());
-    if (step.find_first_not_of("0123456789") == std::string::npos) found.emplace_back(std::stoll(step), entry.path());
+    for (const std::string &tail : tails) {
+      if (f.size() <= head.size() + tail.size() || f.compare(0, head.size(), head) != 0 ||
+          f.compare(f.size() - tail.size(), tail.size(), tail) != 0)
+        continue;
+      const std::string step = f.substr(head.size(), f.size() - head.size() - tail.size());
+      if (step.size() < 19 && step.find_first_not_of("0123456789") == std::string::npos)
+        found.emplace_back(std::stoll(step), entry.path().string());
+    }
   }
   std::sort(found.begin(), found.end());
+  return found;
+}
+
+void FixCheckpoint::drop_old_checkpoints() const {
+  const auto found = checkpoint_files(false);
+  std::error_code ec;
   for (size_t i = 0; i + static_cast<size_t>(keep_) < found.size(); ++i) std::filesystem::remove(found[i].second, ec);
 }

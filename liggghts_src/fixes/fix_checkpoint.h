@@ -11,7 +11,8 @@
    With `signals yes` (the default) a SIGTERM, SIGINT, SIGUSR1 or SIGXCPU (a batch system's time limit, Ctrl-C)
    does not kill the run: at the next poll step every rank agrees, a checkpoint of that step is written, and the
    process ends cleanly (dspile::RunStopRequest: dumps, logs and a coupling partner closed) with status 128 + the
-   signal's number. Define it after every other fix: it writes at the end of the step, after the others'
+   signal's number. With `fresh yes` the checkpoints of this prefix already on disk (an earlier run's) are deleted
+   when the fix is made. Define it after every other fix: it writes at the end of the step, after the others'
    end_of_step. See doc/fix_checkpoint.md.
 ------------------------------------------------------------------------- */
 
@@ -25,6 +26,8 @@ FixStyle(checkpoint,FixCheckpoint)
 #define LMP_FIX_CHECKPOINT_H
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "fix.h"
 
@@ -52,6 +55,9 @@ class FixCheckpoint : public Fix {
   PollResult poll_ranks() const;
   // writes this step's checkpoint (unless just written), says so and throws dspile::RunStopRequest on every rank
   void stop_for_signal(int signo, bool written_now);
+  // the checkpoint files of this prefix on disk (PREFIX_<step>.restart; with_partial: also the .tmp of an
+  // unfinished write), sorted by step
+  std::vector<std::pair<long long, std::string>> checkpoint_files(bool with_partial) const;
   // the checkpoint files of this prefix on disk, by step, without the `keep` newest: deleted after a write
   void drop_old_checkpoints() const;
 

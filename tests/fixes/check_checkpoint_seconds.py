@@ -1,4 +1,5 @@
-"""fix checkpoint ... seconds T (doc/fix_checkpoint.md): checkpoints by wall-clock time, on 2 MPI ranks.
+"""fix checkpoint ... seconds T (doc/fix_checkpoint.md): checkpoints by wall-clock time, on 2 MPI ranks; and
+`fresh yes`, which deletes an earlier run's series of the same prefix.
 
 A dense periodic lattice of 4096 overlapping grains runs 10000 steps, once with `seconds 0.3 poll 100` (and a step
 period N beyond the run, so that only the clock triggers) and once without the fix:
@@ -85,3 +86,22 @@ def test_written_by_the_clock_at_poll_steps(runs):
     missing = [s for s in steps if not os.path.isfile(os.path.join(d, f'ck_{s}.restart'))]
     leftovers = [f for f in os.listdir(d) if f.endswith('.tmp')]
     assert not missing and not leftovers, f'missing checkpoint files {missing}, .tmp left {leftovers}'
+
+
+@pytest.mark.parametrize('fresh', ['yes', 'no'])
+def test_fresh_deletes_an_earlier_series(tmp_path, fresh):
+    """fix checkpoint ... fresh yes: the PREFIX_<step>.restart files already in the folder (an earlier run's, and
+    the .tmp of an unfinished write) are deleted when the fix is made; other files stay. fresh no keeps them."""
+    d = str(tmp_path / 'run')
+    ck = os.path.join(d, 'ck')
+    os.makedirs(ck)
+    series = ['ck_5.restart', 'ck_999999.restart', 'ck_7.restart.tmp']
+    others = ['ck_x.restart', 'other_3.restart', 'ck_5.restart.old', 'ck.restart']
+    for f in series + others:
+        open(os.path.join(ck, f), 'w').write('earlier run')
+    path = os.path.join(d, 'in.ck')
+    open(path, 'w').write(INPUT.format(checkpoint=f'fix c all checkpoint 100000000 {ck}/ck fresh {fresh}', steps=10))
+    rc, out, _ = run(MPIEXEC + ['-np', '2', need(LMP, 'DSPILE_LMP'), '-in', path, '-log', 'none'], d, 300.0)
+    assert rc == 0, f'run failed (exit {rc}):\n' + out[-2000:]
+    left = sorted(os.listdir(ck))
+    assert left == sorted(others if fresh == 'yes' else series + others), f'fresh {fresh}: left {left}'
