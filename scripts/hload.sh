@@ -9,16 +9,19 @@
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 source "$top/scripts/job_start.sh" hload
-# --resume: the loading goes on from the newest complete checkpoint in $out/checkpoint (doc/checkpoints.md); give
+# --resume: the run goes on from the newest complete checkpoint in $out/checkpoint, of its loading or of its
+# preparation (doc/checkpoints.md); give
 # the same other arguments as the run that was stopped (a different setting is refused, naming it)
 log="$out/log.liggghts"
 resume=()
 if [[ "${1:-}" == "--resume" ]]; then
   shift
-  step=$("$DSPILE_PYTHON" "$top/scripts/resume_point.py" "$out")
-  resume=(-var resume "$step")
-  log="$out/log.resume_$step.liggghts"
-  echo "resuming the horizontal loading test in $out from the checkpoint of step $step"
+  # `-var resume S` (a checkpoint of the loading) or `-var resume_prep S` (of the preparation)
+  vars=$("$DSPILE_PYTHON" "$top/scripts/resume_point.py" --lmp-vars "$out")
+  read -r -a resume <<< "$vars"
+  step=${resume[2]}
+  log="$out/log.${resume[1]}_$step.liggghts"
+  echo "resuming the horizontal loading test in $out from the checkpoint of step $step (${resume[1]})"
 fi
 # --mpmd: shellfe started beside lmp as `shellfe -partner`; fix shell/couple sends it plates.in and its options
 # once the run has written them (include/hload_couple.in), for a new run and a resumed one alike

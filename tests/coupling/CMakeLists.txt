@@ -42,6 +42,8 @@ if(TARGET shellfe_lib)
     OPTIONS --particles=800 --d-end=0.002 PROCESSORS 2 LABELS coupling)
   dspile_add_pytest(NAME coupling_hload_resume FILE ${CMAKE_CURRENT_SOURCE_DIR}/run_hload_resume.py
     OPTIONS --particles=800 --d-end=0.002 --ckpt-every=4000 PROCESSORS 2 LABELS coupling)
+  dspile_add_pytest(NAME coupling_hload_resume_prep FILE ${CMAKE_CURRENT_SOURCE_DIR}/run_hload_resume_prep.py
+    OPTIONS --particles=2000 --d-end=0.001 --ckpt-every=4000 PROCESSORS 3 LABELS coupling)
   dspile_add_pytest(NAME coupling_hload_signal FILE ${CMAKE_CURRENT_SOURCE_DIR}/run_hload_signal.py
     OPTIONS --particles=800 --d-end=0.002 --ckpt-every=4000 PROCESSORS 3 LABELS coupling)
   dspile_add_pytest(NAME coupling_interval_convergence FILE ${CMAKE_CURRENT_SOURCE_DIR}/run_interval_convergence.py

@@ -7,3 +7,6 @@ endif()
 # `-screen none` with an input that reads a mesh (libliggghts 3.8 writes to the missing screen there).
 dspile_add_pytest(NAME reliability_screen_none FILE ${CMAKE_CURRENT_SOURCE_DIR}/check_screen_none.py
   LABELS reliability quick)
+# scripts/resume_point.py on checkpoint folders laid out by the test: which checkpoint, what it writes
+dspile_add_pytest(NAME reliability_resume_point FILE ${CMAKE_CURRENT_SOURCE_DIR}/check_resume_point.py
+  LABELS reliability quick)

@@ -214,22 +214,27 @@ def csv_columns(path):
 HLOAD_TEST_SETUP = ['-var', 'div_w', '6', '-var', 'div_h', '20', '-var', 'prep_method', 'walls', '-var', 'gravity', '0']
 
 
-def hload_cmd(out, n, d_end, *extra, np=1):
+# the main job's own preparation (radius expansion, gravity) with the test plates' coarser mesh: the preparation's
+# checkpoints are written with prep_method expand only (tests/coupling/run_hload_resume_prep.py)
+HLOAD_PREP_SETUP = ['-var', 'div_w', '6', '-var', 'div_h', '20']
+
+
+def hload_cmd(out, n, d_end, *extra, np=1, setup=HLOAD_TEST_SETUP):
     """The command line of run_hload's in.hload run into the folder out on np DEM ranks (run it with cwd out)."""
     return MPIEXEC + ['-np', str(np), need(LMP, 'DSPILE_LMP'), '-in', os.path.join(INPUTS, 'in.hload'),
                       '-log', 'log.lammps', '-var', 'inputs', INPUTS, '-var', 'out', out,
                       '-var', 'N', str(n), '-var', 'psd', 'toyoura_psd_x36', '-var', 'd_end', str(d_end),
                       '-var', 'n_out', '20', '-var', 'n_vtk', '1', '-var', 'shellfe', need(SHELLFE, 'DSPILE_SHELLFE')
-                      ] + HLOAD_TEST_SETUP + list(extra)
+                      ] + setup + list(extra)
 
 
-def run_hload(tag, top, n, d_end, *extra, guard=600.0, np=1):
+def run_hload(tag, top, n, d_end, *extra, guard=600.0, np=1, setup=HLOAD_TEST_SETUP):
     """One in.hload run of the coupling tests on np DEM ranks (default 1; HLOAD_TEST_SETUP, Toyoura x36, 20 output
     rows, one snapshot) into top/tag with the extra -var pairs; returns (output folder, exit code or None, output
     text)."""
     out = os.path.join(top, tag)
     os.makedirs(out)
-    rc, text, seconds = run(hload_cmd(out, n, d_end, *extra, np=np), out, guard)
+    rc, text, seconds = run(hload_cmd(out, n, d_end, *extra, np=np, setup=setup), out, guard)
     print(f'     {tag}: {seconds:.1f} s')
     return out, rc, text
 

@@ -1,0 +1,269 @@
+"""Checkpoints of the main job's preparation (doc/checkpoints.md): a coupled in.hload run stopped during its
+preparation, by SIGKILL in the radius growth or by SIGTERM in the confinement, resumed from its newest checkpoint
+(scripts/resume_point.py --lmp-vars, in.hload -var resume_prep S) against the same run uninterrupted.
+
+Runs (1 DEM rank unless said, N particles Toyoura x36, head travel D_END, the main job's preparation: radius
+expansion and gravity, plates shell with the tests' coarser mesh, a checkpoint every CKPT steps):
+  whole    uninterrupted;
+  single   uninterrupted, ckpt_every 0: no checkpoint;
+  killed   SIGKILL to every process of the run (mpirun, lmp) a random moment after a randomly chosen one
+           of the growth's checkpoints, then resumed in its folder from its newest checkpoint, step S;
+  term     SIGTERM to mpirun alone (a batch system's time limit, `kill`) a random moment into the confinement: the
+           run writes the checkpoint of the step it stops at and ends; then resumed from it;
+  split    for each of the two, as `single` with the preparation's run under way at S split there (prep_split):
+           a run boundary at S in one process, the scale of what a restart may do (run_hload_resume.py);
+  ranks2   as `whole` on 2 DEM ranks: the scale of DEM's scatter (another summation order from the start).
+Checks:
+  * the preparation's checkpoints do not change the run: `whole` = `single` to all digits, every CSV;
+  * `whole` kept the two newest preparation checkpoints and logged its preparation's runs; `single` wrote none;
+  * resume_point.py finds the preparation's checkpoint of the stage stopped in (growth, confinement) and says
+    `-var resume_prep S`; a resume with another setting is refused, naming the variable;
+  * term: the run stops by itself at a step S with fix checkpoint's line, and its checkpoint is complete;
+  * each resumed run ends cleanly, and its load_displacement.csv has the uninterrupted run's rows: as many, none
+    lost or repeated, at the same head displacements;
+  * its loads differ from `whole`'s by no more than a run boundary at S and the rank count together move them (the
+    sum of the two largest differences, as run_hload_resume.py's restarts across rank counts). A restart during
+    the preparation is followed by the rest of the preparation and the loading, where a small difference grows to
+    DEM's scatter. Measured by hand (2000 particles, 1 mm, the default plate mesh), resumed from growth steps
+    32000 / 36000 / 48000 and confinement step 56000, the largest load difference was 2.09 / 1.26 / 0.045 /
+    0.029 N against 1.75 / 1.53 / 0.068 / 0.23 N for the run split there and 3.9 N for 2 ranks (36.3 N at the
+    end): the first of them lies above the split run's alone.
+usage: python3 -m pytest run_hload_resume_prep.py --particles N --d-end D_END --ckpt-every CKPT   (lmp, shellfe,
+       mpiexec from DSPILE_LMP / DSPILE_SHELLFE / DSPILE_MPIEXEC). The runs are module fixtures.
+"""
+import os
+import random
+import re
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from dspile_checks import (HLOAD_PREP_SETUP, SRC, hload_checkpoint_size, hload_cmd, read_csv, run, run_hload)
+
+GUARD = 600.0
+RESUME_POINT = os.path.join(SRC, 'scripts', 'resume_point.py')
+STOP_LINE = re.compile(r'fix checkpoint: run stopped by (SIG\w+) at step (\d+), after its checkpoint (\S+);')
+CSV_FILES = ('load_displacement.csv', 'centre_stress.csv', 'specimen_stress.csv')
+
+
+@pytest.fixture(scope='module')
+def size(request):
+    """N, d_end [m] and the checkpoint options of every run"""
+    return hload_checkpoint_size(request.config)
+
+
+@pytest.fixture(scope='module')
+def top(tmp_path_factory):
+    return str(tmp_path_factory.mktemp('hload_resume_prep'))
+
+
+def prep_run(tag, top, size, *extra, np=1):
+    n, d_end, _ = size
+    out, rc, text = run_hload(tag, top, n, d_end, *extra, guard=GUARD, np=np, setup=HLOAD_PREP_SETUP)
+    assert rc == 0, f'run {tag} did not end cleanly (exit {rc}):\n' + text[-2000:]
+    return out
+
+
+def load_rows(out):
+    """(head displacement [mm], load [N]) of load_displacement.csv, in file order"""
+    return [(float(r['head_disp_mm']), float(r['load_N'])) for r in read_csv(os.path.join(out, 'load_displacement.csv'))]
+
+
+def largest_difference(rows, reference):
+    """max |load - reference load| over the rows, matched by their place (the same head displacement)"""
+    return max(abs(a[1] - b[1]) for a, b in zip(rows, reference))
+
+
+@pytest.fixture(scope='module')
+def whole(size, top):
+    return prep_run('whole', top, size, *size[2])
+
+
+@pytest.fixture(scope='module')
+def single(size, top):
+    return prep_run('single', top, size, '-var', 'ckpt_every', '0')
+
+
+@pytest.fixture(scope='module')
+def ranks2(size, top, whole):
+    out = prep_run('ranks2', top, size, *size[2], np=2)
+    return largest_difference(load_rows(out), load_rows(whole))
+
+
+def test_checkpoints_do_not_change_the_run(whole, single):
+    for name in CSV_FILES:
+        a, b = (open(os.path.join(o, name)).read() for o in (whole, single))
+        assert a == b, f'{name} differs with and without the preparation\'s checkpoints'
+
+
+def test_checkpoint_files(whole, single):
+    ck = os.listdir(os.path.join(whole, 'checkpoint'))
+    prep = [f for f in ck if re.fullmatch(r'prep_\d+\.restart', f)]
+    assert len(prep) == 2, f'{len(prep)} preparation checkpoints kept, wanted the two newest: {ck}'
+    assert 'preparation.settings' in ck and 'prep_runs.txt' in ck, f'the preparation\'s settings or runs\' log missing: {ck}'
+    runs = [l.split() for l in open(os.path.join(whole, 'checkpoint', 'prep_runs.txt')) if not l.startswith('#')]
+    stages = {r[2] for r in runs}
+    assert stages == {'growth', 'confinement'}, f'the runs\' log has the stages {stages}'
+    assert all(int(a[1]) == int(b[0]) for a, b in zip(runs, runs[1:])), 'the logged runs do not follow each other'
+    ck0 = os.listdir(os.path.join(single, 'checkpoint')) if os.path.isdir(os.path.join(single, 'checkpoint')) else []
+    assert not [f for f in ck0 if f.startswith('prep')], f'ckpt_every 0 wrote preparation checkpoints: {ck0}'
+
+
+def log_lines(out):
+    path = os.path.join(out, 'log.lammps')
+    return open(path, errors='replace').read().splitlines() if os.path.exists(path) else []
+
+
+def logged_runs(out, stage):
+    """the preparation's runs of that stage logged so far (prep_runs.txt is opened, written and closed per line)"""
+    path = os.path.join(out, 'checkpoint', 'prep_runs.txt')
+    lines = open(path, errors='replace').read().splitlines() if os.path.exists(path) else []
+    return len([l for l in lines if l.split()[2:3] == [stage]])
+
+
+def session_processes(sid):
+    """the processes of session sid (Open MPI's mpirun puts the ranks it starts into process groups of their own,
+    so a signal to mpirun's group does not reach them, but they stay in its session)"""
+    pids = []
+    for d in os.listdir('/proc'):
+        if d.isdigit():
+            try:
+                stat = open(f'/proc/{d}/stat').read()
+            except OSError:
+                continue
+            fields = stat[stat.rindex(')') + 2:].split()   # after "pid (comm) ": state ppid pgrp session ...
+            if int(fields[3]) == sid and fields[0] != 'Z':
+                pids.append(int(d))
+    return pids
+
+
+def kill_session(sid):
+    """SIGKILL to every process of the session, as a node lost does, and waits until none is left"""
+    t0 = time.time()
+    while time.time() - t0 < 60:
+        pids = session_processes(sid)
+        if not pids:
+            return
+        for pid in pids:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except OSError:
+                pass
+        time.sleep(0.05)
+    raise AssertionError(f'processes of session {sid} still alive after SIGKILL: {session_processes(sid)}')
+
+
+def stop_during_preparation(tag, top, size, sig, ready):
+    """starts the run in top/tag and sends sig once ready(folder) is true and a random delay of up to 0.3 s more
+    has passed: SIGKILL to every process of the run, anything else to mpirun alone; returns (folder, exit
+    status)"""
+    n, d_end, ck = size
+    out = os.path.join(top, tag)
+    os.makedirs(out)
+    p = subprocess.Popen(hload_cmd(out, n, d_end, *ck, setup=HLOAD_PREP_SETUP), cwd=out, stdout=subprocess.DEVNULL,
+                         stderr=subprocess.DEVNULL, start_new_session=True)
+    delay = random.Random().uniform(0.0, 0.3)
+    t0, when = time.time(), None
+    while p.poll() is None and time.time() - t0 < GUARD:
+        if when is None and ready(out):
+            when = time.time() + delay
+        if when is not None and time.time() >= when:
+            if sig == signal.SIGKILL:
+                kill_session(p.pid)
+            else:
+                p.send_signal(sig)
+            break
+        time.sleep(0.02)
+    try:
+        p.wait(timeout=60)
+    except subprocess.TimeoutExpired:
+        pass
+    kill_session(p.pid)   # (after a stop signal: anything left, so that nothing writes into the folder any more)
+    p.wait()
+    text = '\n'.join(log_lines(out))
+    print(f'{tag}: {signal.Signals(sig).name} {delay:.2f} s after the chosen moment (exit {p.returncode})')
+    assert 'preparation: specimen' not in text and 'specimen before loading' not in text, \
+        f'{tag}: the run was not stopped during its preparation'
+    return out, p.returncode
+
+
+def resume_args(out):
+    r = subprocess.run([sys.executable, RESUME_POINT, '--lmp-vars', out], capture_output=True, text=True)
+    assert r.returncode == 0, 'resume_point.py found no complete checkpoint: ' + r.stderr
+    return r.stdout.split(), r.stderr
+
+
+@pytest.fixture(scope='module')
+def killed(size, top):
+    """SIGKILL during the m-th run of the growth (m random in 10..80 of its 91 runs of 500 steps; the first
+    checkpoint, at step 8000, is written in the 8th)"""
+    m = random.Random().randint(10, 80)
+
+    def ready(out):
+        return logged_runs(out, 'growth') >= m
+    out, rc = stop_during_preparation('killed', top, size, signal.SIGKILL, ready)
+    assert rc != 0, 'the killed run ended cleanly'
+    args, said = resume_args(out)
+    assert args[:2] == ['-var', 'resume_prep'] and 'its growth run' in said, \
+        f'resume_point.py did not find a checkpoint of the growth: {args} {said}'
+    return out, int(args[2])
+
+
+@pytest.fixture(scope='module')
+def term(size, top):
+    """SIGTERM to mpirun a random moment into the confinement's first run (10000 steps)"""
+    out, rc = stop_during_preparation('term', top, size, signal.SIGTERM, lambda o: logged_runs(o, 'confinement') >= 1)
+    text = '\n'.join(log_lines(out))
+    m = STOP_LINE.search(text)
+    assert rc != 0 and m, f'the run did not stop by itself after a checkpoint (exit {rc}):\n' + text[-1500:]
+    assert m.group(1) == 'SIGTERM' and os.path.exists(m.group(3)), f'stop line: {m.group(0)}'
+    assert not [f for f in os.listdir(os.path.join(out, 'checkpoint')) if f.endswith('.tmp')], 'a .tmp file is left'
+    args, said = resume_args(out)
+    assert args == ['-var', 'resume_prep', m.group(2)] and 'its confinement run' in said, \
+        f'resume_point.py did not find the stop step\'s checkpoint of the confinement: {args} {said}'
+    return out, int(m.group(2))
+
+
+def test_resume_with_other_settings_refused(size, killed):
+    out, s = killed
+    n, d_end, ck = size
+    rc, text, _ = run(hload_cmd(out, n, d_end, *ck, '-var', 'resume_prep', str(s), '-var', 'fric', '0.5',
+                                setup=HLOAD_PREP_SETUP), out, GUARD)
+    assert rc != 0 and 'variable fric = 0.5; allowed: 0.65' in text, \
+        f'a resume with fric 0.5 was not refused naming it (exit {rc}):\n' + text[-1500:]
+
+
+def resumed(size, stopped):
+    out, s = stopped
+    n, d_end, ck = size
+    rc, text, secs = run(hload_cmd(out, n, d_end, *ck, '-var', 'resume_prep', str(s), setup=HLOAD_PREP_SETUP),
+                         out, GUARD)
+    print(f'resumed from step {s}: {secs:.1f} s')
+    assert rc == 0, f'the run resumed from step {s} did not end cleanly (exit {rc}):\n' + text[-2500:]
+    assert f'resume: the preparation from step {s}' in text
+    return load_rows(out)
+
+
+def split_at(size, top, tag, s):
+    return load_rows(prep_run(tag, top, size, '-var', 'ckpt_every', '0', '-var', 'prep_split', str(s)))
+
+
+@pytest.mark.parametrize('case', ['killed', 'term'])
+def test_resumed_preparation(request, size, top, whole, ranks2, case):
+    stopped = request.getfixturevalue(case)
+    rows, ref = resumed(size, stopped), load_rows(whole)
+    steps = [int(l.split(',')[0]) for l in open(os.path.join(stopped[0], 'load_displacement.csv')) if l[:1].isdigit()]
+    assert len(steps) == len(set(steps)) == len(ref) and steps == sorted(steps), \
+        f'{case}: rows lost or repeated: steps {steps}, {len(ref)} rows uninterrupted'
+    assert [r[0] for r in rows] == [r[0] for r in ref], f'{case}: not the uninterrupted run\'s head displacements'
+    d_resume = largest_difference(rows, ref)
+    d_split = largest_difference(split_at(size, top, 'split_' + case, stopped[1]), ref)
+    print(f'{case}, resumed from step {stopped[1]}: largest load difference from the uninterrupted run '
+          f'{d_resume:.4g} N; the run split there {d_split:.4g} N, 2 ranks {ranks2:.4g} N (load at the end '
+          f'{ref[-1][1]:.4g} N)')
+    assert d_resume <= d_split + ranks2, \
+        f'{case}: the resumed loads are farther from the uninterrupted ones than a run boundary and the rank ' \
+        f'count together move them: {d_resume} > {d_split} + {ranks2}'
