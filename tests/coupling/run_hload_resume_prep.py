@@ -12,14 +12,16 @@ expansion and gravity, plates shell with the tests' coarser mesh, a checkpoint e
            run writes the checkpoint of the step it stops at and ends; then resumed from it;
   split    for each of the two, as `single` with the preparation's run under way at S split there (prep_split):
            a run boundary at S in one process, the scale of what a restart may do (run_hload_resume.py);
-  ranks2   as `whole` on 2 DEM ranks: the scale of DEM's scatter (another summation order from the start).
+  ranks2   as `whole` on 2 DEM ranks: the scale of DEM's scatter (another summation order from the start);
+  term_on2ranks  a copy of term's folder, made before its resume, resumed on 2 DEM ranks: a restart 1 -> 2 ranks
+           (LIGGGHTS redistributes the particles).
 Checks:
   * the preparation's checkpoints do not change the run: `whole` = `single` to all digits, every CSV;
   * `whole` kept the two newest preparation checkpoints and logged its preparation's runs; `single` wrote none;
   * resume_point.py finds the preparation's checkpoint of the stage stopped in (growth, confinement) and says
     `-var resume_prep S`; a resume with another setting is refused, naming the variable;
   * term: the run stops by itself at a step S with fix checkpoint's line, and its checkpoint is complete;
-  * each resumed run ends cleanly, and its load_displacement.csv has the uninterrupted run's rows: as many, none
+  * each resumed run (killed, term, term_on2ranks) ends cleanly, and its load_displacement.csv has the uninterrupted run's rows: as many, none
     lost or repeated, at the same head displacements;
   * its loads differ from `whole`'s by no more than a run boundary at S and the rank count together move them (the
     sum of the two largest differences, as run_hload_resume.py's restarts across rank counts). A restart during
@@ -34,11 +36,13 @@ usage: python3 -m pytest run_hload_resume_prep.py --particles N --d-end D_END --
 import os
 import random
 import re
+import shutil
 import signal
 import subprocess
 import sys
 import time
 
+import psutil
 import pytest
 
 from dspile_checks import (HLOAD_PREP_SETUP, SRC, hload_checkpoint_size, hload_cmd, read_csv, run, run_hload)
@@ -125,19 +129,16 @@ def logged_runs(out, stage):
 
 
 def session_processes(sid):
-    """the processes of session sid (Open MPI's mpirun puts the ranks it starts into process groups of their own,
-    so a signal to mpirun's group does not reach them, but they stay in its session)"""
-    pids = []
-    for d in os.listdir('/proc'):
-        if d.isdigit():
-            try:
-                stat = open(f'/proc/{d}/stat').read()
-            except OSError:
-                continue
-            fields = stat[stat.rindex(')') + 2:].split()   # after "pid (comm) ": state ppid pgrp session ...
-            if int(fields[3]) == sid and fields[0] != 'Z':
-                pids.append(int(d))
-    return pids
+    """the live processes of session sid (Open MPI's mpirun puts the ranks it starts into process groups of their
+    own, so a signal to mpirun's group does not reach them, but they stay in its session)"""
+    found = []
+    for p in psutil.process_iter(['pid', 'status']):
+        try:
+            if os.getsid(p.info['pid']) == sid and p.info['status'] != psutil.STATUS_ZOMBIE:
+                found.append(p.info['pid'])
+        except (OSError, psutil.Error):
+            continue
+    return found
 
 
 def kill_session(sid):
@@ -224,7 +225,15 @@ def term(size, top):
     args, said = resume_args(out)
     assert args == ['-var', 'resume_prep', m.group(2)] and 'its confinement run' in said, \
         f'resume_point.py did not find the stop step\'s checkpoint of the confinement: {args} {said}'
+    on2 = os.path.join(top, 'term_on2ranks')
+    shutil.copytree(out, on2)
     return out, int(m.group(2))
+
+
+@pytest.fixture(scope='module')
+def term_on2ranks(term, top):
+    """a copy of the term run's folder, made before its resume: the checkpoint of 1 rank resumed on 2"""
+    return os.path.join(top, 'term_on2ranks'), term[1], 2
 
 
 def test_resume_with_other_settings_refused(size, killed):
@@ -237,22 +246,31 @@ def test_resume_with_other_settings_refused(size, killed):
 
 
 def resumed(size, stopped):
-    out, s = stopped
+    out, s, np = (stopped + (1,))[:3]
     n, d_end, ck = size
-    rc, text, secs = run(hload_cmd(out, n, d_end, *ck, '-var', 'resume_prep', str(s), setup=HLOAD_PREP_SETUP),
-                         out, GUARD)
-    print(f'resumed from step {s}: {secs:.1f} s')
+    rc, text, secs = run(hload_cmd(out, n, d_end, *ck, '-var', 'resume_prep', str(s), setup=HLOAD_PREP_SETUP,
+                                   np=np), out, GUARD)
+    print(f'resumed from step {s} on {np} DEM rank(s): {secs:.1f} s')
     assert rc == 0, f'the run resumed from step {s} did not end cleanly (exit {rc}):\n' + text[-2500:]
     assert f'resume: the preparation from step {s}' in text
     return load_rows(out)
 
 
-def split_at(size, top, tag, s):
-    return load_rows(prep_run(tag, top, size, '-var', 'ckpt_every', '0', '-var', 'prep_split', str(s)))
+@pytest.fixture(scope='module')
+def splits(size, top):
+    """step S -> the load rows of the run split at S (made once per step: term and term_on2ranks share one)"""
+    made = {}
+
+    def split_at(s):
+        if s not in made:
+            made[s] = load_rows(prep_run(f'split_{s}', top, size, '-var', 'ckpt_every', '0', '-var', 'prep_split',
+                                         str(s)))
+        return made[s]
+    return split_at
 
 
-@pytest.mark.parametrize('case', ['killed', 'term'])
-def test_resumed_preparation(request, size, top, whole, ranks2, case):
+@pytest.mark.parametrize('case', ['killed', 'term', 'term_on2ranks'])
+def test_resumed_preparation(request, size, whole, ranks2, splits, case):
     stopped = request.getfixturevalue(case)
     rows, ref = resumed(size, stopped), load_rows(whole)
     steps = [int(l.split(',')[0]) for l in open(os.path.join(stopped[0], 'load_displacement.csv')) if l[:1].isdigit()]
@@ -260,7 +278,7 @@ def test_resumed_preparation(request, size, top, whole, ranks2, case):
         f'{case}: rows lost or repeated: steps {steps}, {len(ref)} rows uninterrupted'
     assert [r[0] for r in rows] == [r[0] for r in ref], f'{case}: not the uninterrupted run\'s head displacements'
     d_resume = largest_difference(rows, ref)
-    d_split = largest_difference(split_at(size, top, 'split_' + case, stopped[1]), ref)
+    d_split = largest_difference(splits(stopped[1]), ref)
     print(f'{case}, resumed from step {stopped[1]}: largest load difference from the uninterrupted run '
           f'{d_resume:.4g} N; the run split there {d_split:.4g} N, 2 ranks {ranks2:.4g} N (load at the end '
           f'{ref[-1][1]:.4g} N)')
