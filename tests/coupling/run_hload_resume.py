@@ -49,7 +49,7 @@ import time
 
 import pytest
 
-from dspile_checks import (SHELLFE, SRC, hload_checkpoint_size, hload_cmd, hload_loads, hload_steps,
+from dspile_checks import (SHELLFE, SRC, hload_checkpoint_size, hload_cmd, hload_loads, hload_steps, kill_session,
                           largest_load_difference, run, run_hload, run_log)
 
 GUARD = 600.0
@@ -114,7 +114,7 @@ def killed(size, top, whole):
         if first is None and len([f for f in cks if f.endswith('.restart')]) >= 2:
             first = time.time()
         if first is not None and time.time() - first >= delay:
-            os.killpg(p.pid, signal.SIGKILL)
+            kill_session(p.pid)   # (every process: mpirun's ranks and the partner are in process groups of their own)
             break
         time.sleep(0.05)
     p.wait()

@@ -42,10 +42,10 @@ import subprocess
 import sys
 import time
 
-import psutil
 import pytest
 
-from dspile_checks import (HLOAD_PREP_SETUP, SRC, hload_checkpoint_size, hload_cmd, read_csv, run, run_hload)
+from dspile_checks import (HLOAD_PREP_SETUP, SRC, hload_checkpoint_size, hload_cmd, kill_session, read_csv, run,
+                           run_hload)
 
 GUARD = 600.0
 RESUME_POINT = os.path.join(SRC, 'scripts', 'resume_point.py')
@@ -126,35 +126,6 @@ def logged_runs(out, stage):
     path = os.path.join(out, 'checkpoint', 'prep_runs.txt')
     lines = open(path, errors='replace').read().splitlines() if os.path.exists(path) else []
     return len([l for l in lines if l.split()[2:3] == [stage]])
-
-
-def session_processes(sid):
-    """the live processes of session sid (Open MPI's mpirun puts the ranks it starts into process groups of their
-    own, so a signal to mpirun's group does not reach them, but they stay in its session)"""
-    found = []
-    for p in psutil.process_iter(['pid', 'status']):
-        try:
-            if os.getsid(p.info['pid']) == sid and p.info['status'] != psutil.STATUS_ZOMBIE:
-                found.append(p.info['pid'])
-        except (OSError, psutil.Error):
-            continue
-    return found
-
-
-def kill_session(sid):
-    """SIGKILL to every process of the session, as a node lost does, and waits until none is left"""
-    t0 = time.time()
-    while time.time() - t0 < 60:
-        pids = session_processes(sid)
-        if not pids:
-            return
-        for pid in pids:
-            try:
-                os.kill(pid, signal.SIGKILL)
-            except OSError:
-                pass
-        time.sleep(0.05)
-    raise AssertionError(f'processes of session {sid} still alive after SIGKILL: {session_processes(sid)}')
 
 
 def stop_during_preparation(tag, top, size, sig, ready):

@@ -17,9 +17,11 @@ DSPILE_LMP, DSPILE_SHELLFE, DSPILE_SOURCE_DIR, DSPILE_DATA_DIR, DSPILE_MPIEXEC.
 import csv
 import os
 import shlex
+import signal
 import subprocess
 import time
 
+import psutil
 import pytest
 
 SRC = os.environ.get('DSPILE_SOURCE_DIR', os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)),
@@ -237,6 +239,35 @@ def run_hload(tag, top, n, d_end, *extra, guard=600.0, np=1, setup=HLOAD_TEST_SE
     rc, text, seconds = run(hload_cmd(out, n, d_end, *extra, np=np, setup=setup), out, guard)
     print(f'     {tag}: {seconds:.1f} s')
     return out, rc, text
+
+
+def session_processes(sid):
+    """the live processes of session sid (Open MPI's mpirun puts the ranks it starts into process groups of their
+    own, so a signal to mpirun's group does not reach them, but they stay in its session)"""
+    found = []
+    for p in psutil.process_iter(['pid', 'status']):
+        try:
+            if os.getsid(p.info['pid']) == sid and p.info['status'] != psutil.STATUS_ZOMBIE:
+                found.append(p.info['pid'])
+        except (OSError, psutil.Error):
+            continue
+    return found
+
+
+def kill_session(sid):
+    """SIGKILL to every process of the session, as a node lost does, and waits until none is left"""
+    t0 = time.time()
+    while time.time() - t0 < 60:
+        pids = session_processes(sid)
+        if not pids:
+            return
+        for pid in pids:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except OSError:
+                pass
+        time.sleep(0.05)
+    raise AssertionError(f'processes of session {sid} still alive after SIGKILL: {session_processes(sid)}')
 
 
 def run_log(out, text):
