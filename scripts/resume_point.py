@@ -140,7 +140,7 @@ def main():
             print(f'ERROR: resume_point.py: no complete checkpoint in {ck} (hload_S.restart with loading.vars and '
                   'loading.settings, or prep_S.restart with preparation.settings and its run in prep_runs.txt); '
                   'allowed: the output folder of a run that wrote checkpoints (in.hload ckpt_every > 0; the '
-                  'loading: plates shell, head guided; the preparation: prep_method expand)', file=sys.stderr)
+                  'loading: plates shell, head guided)', file=sys.stderr)
             return 2
         write_prep_resume(ck, step, run)
         print(f'resume_point.py: the preparation\'s checkpoint of step {step}, in its {run[2]} run from step '

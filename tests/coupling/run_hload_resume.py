@@ -91,7 +91,7 @@ def test_checkpoints_do_not_change_the_run(whole, single):
 
 def test_uninterrupted_run_keeps_two_newest_checkpoints(whole):
     names = os.listdir(os.path.join(whole[0], 'checkpoint'))
-    n_ck = len([f for f in names if f.endswith('.restart')])
+    n_ck = len([f for f in names if f.startswith('hload_') and f.endswith('.restart')])   # (the loading's)
     assert n_ck == 2, f'{n_ck} checkpoints kept, wanted the two newest: {names}'
 
 
@@ -111,7 +111,7 @@ def killed(size, top, whole):
         cks = [f for f in os.listdir(os.path.join(killed, 'checkpoint'))] if os.path.isdir(
             os.path.join(killed, 'checkpoint')) else []
         # (the first checkpoint is the loading's first step: wait for the next one, so that S is inside the loading)
-        if first is None and len([f for f in cks if f.endswith('.restart')]) >= 2:
+        if first is None and len([f for f in cks if f.startswith('hload_') and f.endswith('.restart')]) >= 2:
             first = time.time()
         if first is not None and time.time() - first >= delay:
             kill_session(p.pid)   # (every process: mpirun's ranks and the partner are in process groups of their own)
@@ -231,7 +231,8 @@ def test_resumed_on_1_rank_from_a_2_rank_checkpoint(size, top, ranks2, d_boundar
     out2, lr2, d_ranks = ranks2
     on1 = os.path.join(top, 'on1rank')
     shutil.copytree(out2, on1)
-    cks = sorted(int(f[6:-8]) for f in os.listdir(os.path.join(on1, 'checkpoint')) if f.endswith('.restart'))
+    cks = sorted(int(f[6:-8]) for f in os.listdir(os.path.join(on1, 'checkpoint'))
+                 if f.startswith('hload_') and f.endswith('.restart'))
     os.remove(os.path.join(on1, 'checkpoint', f'hload_{cks[-1]}.restart'))
     r = subprocess.run([sys.executable, RESUME_POINT, on1], capture_output=True, text=True)
     s1 = int(r.stdout.split()[-1]) if r.returncode == 0 else None

@@ -74,7 +74,8 @@ class Stopped:
         delay, t0, first, sent = random.Random().uniform(0.0, 1.0), time.time(), None, None
         ck_dir = os.path.join(out, 'checkpoint')
         while p.poll() is None and time.time() - t0 < GUARD:
-            n_ck = len([f for f in os.listdir(ck_dir) if f.endswith('.restart')]) if os.path.isdir(ck_dir) else 0
+            n_ck = len([f for f in os.listdir(ck_dir) if f.startswith('hload_') and f.endswith('.restart')]) \
+                if os.path.isdir(ck_dir) else 0
             # the first checkpoint is the loading's first step: wait for the next one, so S is inside the loading
             if first is None and n_ck >= 2:
                 first = time.time()

@@ -216,8 +216,8 @@ def csv_columns(path):
 HLOAD_TEST_SETUP = ['-var', 'div_w', '6', '-var', 'div_h', '20', '-var', 'prep_method', 'walls', '-var', 'gravity', '0']
 
 
-# the main job's own preparation (radius expansion, gravity) with the test plates' coarser mesh: the preparation's
-# checkpoints are written with prep_method expand only (tests/coupling/run_hload_resume_prep.py)
+# the main job's own preparation (radius expansion, gravity) with the test plates' coarser mesh: its growth stage is
+# checkpointed too (tests/coupling/run_hload_resume_prep.py)
 HLOAD_PREP_SETUP = ['-var', 'div_w', '6', '-var', 'div_h', '20']
 
 
