@@ -79,7 +79,10 @@ struct TsCallbacks {
             << m[0] << " of " << m[1] << "); the TS driver applies every correction itself (rotations composed) and "
             << "cannot be used with -shell_snes_fd, -shell_snes_mf, -shell_snes_test_jacobian or PETSc's line searches";
         c.refused = msg.str();
-        SETERRQ(s.comm_, PETSC_ERR_SUP, "%s", c.refused.c_str());
+        // every rank takes this branch (the Allreduce above), so each raises it on its own: an error raised on a
+        // communicator of several ranks makes PETSc's handler end every rank but the first (exit after a pause),
+        // and the caller could not turn it into an exception there (found by shellfe_dynamic_np2)
+        SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "%s", c.refused.c_str());
       }
     }
     try {
