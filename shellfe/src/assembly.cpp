@@ -21,11 +21,28 @@ Vec24 Solver::element_linear_dofs(int e) const {
   return d;
 }
 
+// The message of the lowest rank that has one (non-empty), on every rank: collective.
+std::string Solver::agree_on_message(const std::string &mine) const {
+  int me = 0, size = 1;
+  MPI_Comm_rank(comm_, &me);
+  MPI_Comm_size(comm_, &size);
+  int from = mine.empty() ? size : me;
+  MPI_Allreduce(MPI_IN_PLACE, &from, 1, MPI_INT, MPI_MIN, comm_);
+  if (from == size) return "an element failed";
+  int n = (int)mine.size();
+  MPI_Bcast(&n, 1, MPI_INT, from, comm_);
+  std::string msg = me == from ? mine : std::string(n, ' ');
+  MPI_Bcast(&msg[0], n, MPI_CHAR, from, comm_);
+  return msg;
+}
+
 // Internal forces of the current state (replicated on all ranks) and, if asked, the operator
 // c_stiff * K_tangent + c_mass * M assembled in parallel with constraint rows.
 void Solver::internal(std::vector<double> &f, bool matrix, double c_stiff, double c_mass) {
   const bool nl = problem_.analysis.nonlinear;
-  std::vector<double> floc(ndof_, 0.0);
+  // one more entry than the dofs: the number of ranks whose elements failed, summed with the forces (below)
+  std::vector<double> floc(ndof_ + 1, 0.0);
+  std::string failure;
   const bool reuse = matrix && !nl && matrix_valid_ && matrix_ck_ == c_stiff && matrix_cm_ == c_mass;
   const bool assemble = matrix && !reuse;
   const PetscLogEvent ev = assemble ? detail::ev_tangent : detail::ev_force;
@@ -33,39 +50,48 @@ void Solver::internal(std::vector<double> &f, bool matrix, double c_stiff, doubl
   if (assemble) petsc_check(MatZeroEntries(A_), "MatZeroEntries");
   std::vector<PetscInt> rows(24), cols(24);
   Eigen::Matrix<double, 24, 24, Eigen::RowMajor> Kr;
-  for (int e = elem_begin_; e < elem_end_; ++e) {
-    const auto &q = problem_.mesh.quads[e];
-    Vec24 fe;
-    Mat24 Ke;
-    if (nl) {
-      std::array<Vec3, 4> x;
-      std::array<Mat3, 4> R;
-      element_state(e, x, R);
-      if (assemble)
-        Ke = elems_[e].tangent(x, R, &fe);
-      else
-        fe = elems_[e].internal_force(x, R);
-    } else {
-      Ke = elems_[e].linear_stiffness();
-      fe = Ke * element_linear_dofs(e);
-    }
-    for (int a = 0; a < 4; ++a)
-      for (int c = 0; c < 6; ++c) floc[6 * q[a] + c] += fe(6 * a + c);
-    if (assemble) {
+  try {
+    for (int e = elem_begin_; e < elem_end_; ++e) {
+      const auto &q = problem_.mesh.quads[e];
+      Vec24 fe;
+      Mat24 Ke;
+      if (nl) {
+        std::array<Vec3, 4> x;
+        std::array<Mat3, 4> R;
+        element_state(e, x, R);
+        if (assemble)
+          Ke = elems_[e].tangent(x, R, &fe);
+        else
+          fe = elems_[e].internal_force(x, R);
+      } else {
+        Ke = elems_[e].linear_stiffness();
+        fe = Ke * element_linear_dofs(e);
+      }
       for (int a = 0; a < 4; ++a)
-        for (int c = 0; c < 6; ++c) {
-          const int d = 6 * q[a] + c;
-          cols[6 * a + c] = d;
-          // slave rows go to the master's equation; rows of prescribed dofs (and of slaves of a prescribed
-          // master) are replaced by the constraint: -1 drops them
-          rows[6 * a + c] = kind_[d] == 0 ? d : (kind_[d] == 2 && kind_[master_[d]] == 0 ? master_[d] : -1);
-        }
-      Kr = c_stiff * Ke;
-      petsc_check(MatSetValues(A_, 24, rows.data(), 24, cols.data(), Kr.data(), ADD_VALUES), "MatSetValues");
+        for (int c = 0; c < 6; ++c) floc[6 * q[a] + c] += fe(6 * a + c);
+      if (assemble) {
+        for (int a = 0; a < 4; ++a)
+          for (int c = 0; c < 6; ++c) {
+            const int d = 6 * q[a] + c;
+            cols[6 * a + c] = d;
+            // slave rows go to the master's equation; rows of prescribed dofs (and of slaves of a prescribed
+            // master) are replaced by the constraint: -1 drops them
+            rows[6 * a + c] = kind_[d] == 0 ? d : (kind_[d] == 2 && kind_[master_[d]] == 0 ? master_[d] : -1);
+          }
+        Kr = c_stiff * Ke;
+        petsc_check(MatSetValues(A_, 24, rows.data(), 24, cols.data(), Kr.data(), ADD_VALUES), "MatSetValues");
+      }
     }
+  } catch (const std::exception &e) {  // an element of this rank (a degenerate one, say): the others must know
+    failure = e.what();
+    floc[ndof_] = 1;
   }
-  f.assign(ndof_, 0.0);
-  MPI_Allreduce(floc.data(), f.data(), ndof_, MPI_DOUBLE, MPI_SUM, comm_);
+  f.assign(ndof_ + 1, 0.0);
+  MPI_Allreduce(floc.data(), f.data(), ndof_ + 1, MPI_DOUBLE, MPI_SUM, comm_);
+  // A failure on one rank stops every rank here, with its message: thrown on that rank alone, it left the others
+  // waiting in the sum above (a hang on 2 ranks, test ShellParallel.ElementFailingOnOneRankStopsEveryRank)
+  if (f[ndof_] > 0) throw Error(agree_on_message(failure));
+  f.pop_back();
   if (!spring_k_.empty())  // interface springs, on the replicated vector (same on every rank)
     for (int n = 0; n < N_; ++n)
       for (int c = 0; c < 3; ++c) f[6 * n + c] += spring_k_[6 * n + c] * (u_[n](c) - spring_u0_[6 * n + c]);

@@ -65,7 +65,10 @@ struct SnesCallbacks {
     try {
       s.internal(c.fint, false, 1, 0);
     } catch (const std::exception &e) {
-      SETERRQ(s.comm_, PETSC_ERR_LIB, "shellfe internal force: %s", e.what());
+      // internal() throws on every rank alike, so each raises it on its own (an error on a communicator of several
+      // ranks makes PETSc's handler end all but the first); solve_static throws c.element_failure
+      c.element_failure = std::string("shellfe internal force: ") + e.what();
+      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "%s", c.element_failure.c_str());
     }
     const std::vector<double> &fe = *c.fe;
     c.r.resize(s.ndof_);
@@ -89,8 +92,9 @@ struct SnesCallbacks {
     PetscCall(s.snes_set_state(x));  // x = 0 after the rebase (newtonls): the base configuration
     try {
       s.internal(f, true, 1, 0);  // assembles the tangent into A_, the SNES's Jacobian
-    } catch (const std::exception &e) {
-      SETERRQ(s.comm_, PETSC_ERR_LIB, "shellfe tangent: %s", e.what());
+    } catch (const std::exception &e) {  // (as in residual)
+      s.snes_ctx_->element_failure = std::string("shellfe tangent: ") + e.what();
+      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "%s", s.snes_ctx_->element_failure.c_str());
     }
     s.snes_ctx_->eval_valid = false;  // the state is now of x, maybe not of the last residual evaluation
     PetscFunctionReturn(0);
@@ -273,6 +277,7 @@ SolveInfo Solver::snes_newton(const std::vector<double> &fe, const std::vector<d
   c.fe = &fe, c.pv = &pv;
   c.base_u = u_, c.base_R = R_, c.base_th = theta_;
   c.linear_failure.clear();
+  c.element_failure.clear();
   c.eval_valid = false;
   SNESConvergedReason reason;
   PetscInt its;
@@ -293,7 +298,9 @@ SolveInfo Solver::snes_newton(const std::vector<double> &fe, const std::vector<d
     PetscCall(snes_set_state(snes_x_));  // the converged (or last) configuration
     PetscFunctionReturn(0);
   };
-  petsc_check(run(), "SNESSolve");
+  const PetscErrorCode ierr = run();
+  if (ierr && !c.element_failure.empty()) throw Error(c.element_failure);
+  petsc_check(ierr, "SNESSolve");
   if (reason <= 0) {
     if (!c.linear_failure.empty()) throw Error(c.linear_failure);
     std::ostringstream s;

@@ -73,7 +73,8 @@ struct Solver::TsContext {
   bool negligible = false;                // the last correction was below the round-off floor (nonlinear_driver)
   bool start_phase = false;               // TSALPHA2's own start (backward-Euler half steps), answered with F = 0
   std::string linear_failure, ksp_reason;
-  std::string refused;  // why the residual refused to be evaluated (ts_driver.cpp), for the error of advance
+  std::string refused;  // why the residual or the tangent could not be evaluated (ts_driver.cpp), for advance's
+                        // exception
 };
 
 // What the SNES driver's callbacks (snes_driver.cpp) share during one static solve.
@@ -91,6 +92,7 @@ struct Solver::SnesContext {
   Vec x_eval = nullptr;                  // the unknown of the last residual evaluation
   bool eval_valid = false;               // fint above is of the current unknown relative to the current base
   std::string linear_failure, ksp_reason;
+  std::string element_failure;  // an element's error in a callback (snes_driver.cpp), for solve_static's exception
   PetscInt lag = 1;           // -shell_snes_lag_jacobian as configured, restored after a forced new Jacobian
   bool restore_lag = false;   // a new Jacobian was forced (lag -2): restore `lag` once it is formed
   PetscBool persists = PETSC_FALSE;  // the lagged Jacobian persists across solves (-snes_lag_jacobian_persists)

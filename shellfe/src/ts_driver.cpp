@@ -87,8 +87,9 @@ struct TsCallbacks {
     }
     try {
       s.internal(c.fint, false, 1, 0);
-    } catch (const std::exception &e) {
-      SETERRQ(s.comm_, PETSC_ERR_LIB, "shellfe internal force: %s", e.what());
+    } catch (const std::exception &e) {  // on every rank alike (internal()), so raised by each (see above)
+      c.refused = std::string("shellfe internal force: ") + e.what();
+      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "%s", c.refused.c_str());
     }
     const int n = s.ndof_;
     c.r.resize(n), c.rr.resize(n), c.a1.resize(n), c.inertia.resize(n);
@@ -109,8 +110,9 @@ struct TsCallbacks {
     PetscFunctionBeginUser;
     try {
       s.internal(f, true, 1, shift_a);  // linear analyses: assembled once per shift, then reused (assembly.cpp)
-    } catch (const std::exception &e) {
-      SETERRQ(s.comm_, PETSC_ERR_LIB, "shellfe tangent: %s", e.what());
+    } catch (const std::exception &e) {  // (as in residual)
+      s.ts_ctx_->refused = std::string("shellfe tangent: ") + e.what();
+      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "%s", s.ts_ctx_->refused.c_str());
     }
     s.springs_changed_ = false;
     PetscFunctionReturn(0);

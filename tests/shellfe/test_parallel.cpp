@@ -80,3 +80,21 @@ TEST_P(ShellParallel, TiedHeadsOfTwoPlates) {
   EXPECT_NEAR(F2 / F1, 2.0, 1e-8);
   EXPECT_LT(worst, 1e-12);
 }
+
+// An element that fails on one rank only (here the second of two, collapsed by a prescribed tip displacement onto
+// the first's edge: zero area, the co-rotational frame is refused) must stop every rank with that element's
+// message, not leave the others waiting in the force sum.
+TEST_P(ShellParallel, ElementFailingOnOneRankStopsEveryRank) {
+  Problem p = cantilever(2.0, 1.0, 0.1, 1e7, 0.0, 2, 1);
+  p.analysis.nonlinear = true;
+  p.mesh.node_sets["middle"] = nodes_where(p.mesh, [](const Vec3 &x) { return std::abs(x(0) - 1.0) < 1e-12; });
+  p.prescribed.push_back({"middle", UX, 0.0});
+  p.prescribed.push_back({"tip", UX, -1.0});
+  Solver s(p, PETSC_COMM_WORLD);
+  try {
+    s.solve_static();
+    ADD_FAILURE() << "no error for a collapsed element";
+  } catch (const Error &e) {
+    EXPECT_NE(std::string(e.what()).find("degenerate element"), std::string::npos) << e.what();
+  }
+}

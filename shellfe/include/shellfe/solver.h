@@ -134,6 +134,9 @@ class Solver {
   double dof_value(int d) const;
   double support_force(int d) const;  // support spring force k (u - anchor) on dof d (0 without a spring)
   void internal(std::vector<double> &f, bool matrix, double c_stiff, double c_mass);
+  // the message of the lowest rank whose `mine` is not empty, on every rank (collective: a failure on some ranks
+  // becomes the same exception on all)
+  std::string agree_on_message(const std::string &mine) const;
   // Adds c_stiff times the interface springs to the operator's rows (assembly.cpp; before MatAssembly).
   PetscErrorCode add_interface_springs(double c_stiff);
   // Modified Newton's cheaper tangent refresh: the operator without the interface springs, kept from the last
