@@ -212,13 +212,11 @@ def csv_columns(path):
 # FE time per exchange), and the wall compression without self-weight (prep_method walls, gravity 0): a few hundred
 # particles fill only part of the 60 x 60 x 160 mm box, so the radius expansion would end in a loose cloud that the
 # walls then compress under gravity, several times slower (measured: 800 particles beyond the 600 s guard on a
-# loaded machine). coupling_hload_specimen checks in.hload's own specimen.
-HLOAD_TEST_SETUP = ['-var', 'div_w', '6', '-var', 'div_h', '20', '-var', 'prep_method', 'walls', '-var', 'gravity', '0']
-
-
-# the main job's own preparation (radius expansion, gravity) with the test plates' coarser mesh: its growth stage is
-# checkpointed too (tests/coupling/run_hload_resume_prep.py)
+# loaded machine). coupling_hload_specimen checks in.hload's own specimen. HLOAD_PREP_SETUP is the coarser mesh
+# alone, with the main job's own preparation (radius expansion, gravity), whose growth stage is checkpointed too
+# (tests/coupling/run_hload_resume_prep.py).
 HLOAD_PREP_SETUP = ['-var', 'div_w', '6', '-var', 'div_h', '20']
+HLOAD_TEST_SETUP = HLOAD_PREP_SETUP + ['-var', 'prep_method', 'walls', '-var', 'gravity', '0']
 
 
 def hload_cmd(out, n, d_end, *extra, np=1, setup=HLOAD_TEST_SETUP):
