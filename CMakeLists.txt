@@ -29,6 +29,7 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 enable_testing()
 
+add_subdirectory(common)
 add_subdirectory(shellfe)
 add_subdirectory(coupling)
 add_subdirectory(liggghts_src)

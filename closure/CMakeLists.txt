@@ -18,5 +18,5 @@ find_package(nlohmann_json 3 REQUIRED)
 add_executable(dspile-closure
   src/main.cpp src/csv_table.cpp src/setup_config.cpp src/content_hash.cpp src/model_runner.cpp
   src/measured_data.cpp src/comparison.cpp src/closure_analysis.cpp src/report.cpp src/shown_path.cpp src/synthetic_data.cpp)
-target_link_libraries(dspile-closure PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(dspile-closure PRIVATE dspile_common Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_options(dspile-closure PRIVATE -Wall -Wextra)

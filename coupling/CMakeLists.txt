@@ -16,5 +16,5 @@ add_library(dspile_coupling STATIC
   nodal_forces.cpp
   restart_record.cpp)
 target_include_directories(dspile_coupling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dspile_coupling PUBLIC MPI::MPI_CXX)
+target_link_libraries(dspile_coupling PUBLIC MPI::MPI_CXX PRIVATE dspile_common)
 target_compile_options(dspile_coupling PRIVATE -Wall -Wextra)

@@ -1,5 +1,7 @@
 #include "shell_mesh.h"
 
+#include <dspile/fnv1a.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -13,19 +15,6 @@ namespace coupling {
 namespace {
 
 std::string str(std::int64_t v) { return std::to_string(v); }
-
-struct Fnv1a {
-  std::uint64_t h = 1469598103934665603ULL;  // FNV offset basis (64-bit)
-  void bytes(const void *p, std::size_t n) {
-    const unsigned char *c = static_cast<const unsigned char *>(p);
-    for (std::size_t i = 0; i < n; ++i) {
-      h ^= c[i];
-      h *= 1099511628211ULL;  // FNV prime (64-bit)
-    }
-  }
-  template <typename T>
-  void value(const T &v) { bytes(&v, sizeof v); }
-};
 
 void cross(const double a[3], const double b[3], double c[3]) {
   c[0] = a[1] * b[2] - a[2] * b[1];
@@ -132,7 +121,7 @@ void ShellMesh::validate() const {
 }
 
 std::uint64_t ShellMesh::checksum() const {
-  Fnv1a h;
+  dspile::Fnv1a h;
   h.value(static_cast<std::uint64_t>(node_ids.size()));
   for (auto id : node_ids) h.value(id);
   for (double c : coords) h.value(c);
@@ -144,7 +133,7 @@ std::uint64_t ShellMesh::checksum() const {
     h.value(p.thickness);
     h.value(p.sand_side);
   }
-  return h.h;
+  return h.digest();
 }
 
 std::vector<double> offset_to_contact_face(const ShellMesh &mesh, const std::vector<double> &mid) {

@@ -10,20 +10,11 @@
 
 namespace closure {
 
-std::uint64_t fnv1a_64(const void* bytes, std::size_t n, std::uint64_t h) {
-  const unsigned char* p = static_cast<const unsigned char*>(bytes);
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= p[i];
-    h *= kFnvPrime;
-  }
-  return h;
-}
-
 void ContentHash::add(const std::string& bytes) {
-  h_ = fnv1a_64(bytes.data(), bytes.size(), h_);
+  h_ = dspile::fnv1a_64(bytes.data(), bytes.size(), h_);
   // a separator so that ("ab","c") and ("a","bc") differ
   const unsigned char separator = 0xff;
-  h_ = fnv1a_64(&separator, 1, h_);
+  h_ = dspile::fnv1a_64(&separator, 1, h_);
 }
 
 void ContentHash::add_file(const std::string& path) {

@@ -8,13 +8,9 @@
 #include <set>
 #include <string>
 
+#include <dspile/fnv1a.h>  // the project's one hash
+
 namespace closure {
-
-constexpr std::uint64_t kFnvOffsetBasis = 1469598103934665603ULL;   // 64-bit FNV-1a
-constexpr std::uint64_t kFnvPrime = 1099511628211ULL;
-
-// The one FNV-1a loop: `h` continued over n bytes (start from kFnvOffsetBasis).
-std::uint64_t fnv1a_64(const void* bytes, std::size_t n, std::uint64_t h = kFnvOffsetBasis);
 
 class ContentHash {
  public:
@@ -23,7 +19,7 @@ class ContentHash {
   std::string hex() const;
 
  private:
-  std::uint64_t h_ = kFnvOffsetBasis;
+  std::uint64_t h_ = dspile::kFnvOffsetBasis;
 };
 
 // The input file and, recursively, every file it includes ("include PATH" lines, with ${var} and $var replaced

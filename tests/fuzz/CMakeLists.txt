@@ -5,7 +5,7 @@
 set(FUZZ_CLOSURE_SOURCES ${PROJECT_SOURCE_DIR}/closure/src/csv_table.cpp ${PROJECT_SOURCE_DIR}/closure/src/setup_config.cpp
     ${PROJECT_SOURCE_DIR}/closure/src/measured_data.cpp)
 dspile_add_gtest(NAME fuzz_readers SOURCES test_fuzz_readers.cpp ${FUZZ_CLOSURE_SOURCES}
-                 LIBS shellfe_lib dspile_mock_partner LABELS fuzz quick)
+                 LIBS shellfe_lib dspile_mock_partner dspile_common LABELS fuzz quick)
 target_include_directories(fuzz_readers PRIVATE ${PROJECT_SOURCE_DIR}/closure/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(fuzz_readers PRIVATE DSPILE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -26,7 +26,7 @@ set(FUZZ_TARGET_SOURCES libfuzzer/fuzz_shellfe_input.cpp libfuzzer/fuzz_shellfe_
 add_executable(fuzz_replay libfuzzer/fuzz_replay.cpp ${FUZZ_TARGET_SOURCES} ${FUZZ_CLOSURE_SOURCES})
 target_include_directories(fuzz_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/libfuzzer ${PROJECT_SOURCE_DIR}/closure/src)
 target_compile_definitions(fuzz_replay PRIVATE DSPILE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(fuzz_replay PRIVATE shellfe_lib dspile_coupling)
+target_link_libraries(fuzz_replay PRIVATE shellfe_lib dspile_coupling dspile_common)
 add_test(NAME fuzz_regressions COMMAND fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 dspile_test_shape(fuzz_regressions LABELS unit fuzz quick)
 

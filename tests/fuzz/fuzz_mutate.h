@@ -31,6 +31,8 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <dspile/fnv1a.h>  // the project's one hash
+
 namespace fuzz {
 
 struct Rng {
@@ -46,11 +48,7 @@ struct Rng {
   bool chance(int percent) { return below(100) < static_cast<std::size_t>(percent); }
 };
 
-inline std::uint64_t hash(const std::string &s) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
-  return h;
-}
+inline std::uint64_t hash(const std::string &s) { return dspile::fnv1a_64(s); }
 
 inline long env_long(const char *name, long def) {
   const char *v = std::getenv(name);
@@ -253,7 +251,7 @@ inline Summary run(const std::string &name, const std::vector<std::string> &seed
   for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGABRT}) sigaction(sig, &sa, nullptr);
   for (long i = 0; i < n; ++i) {
     if (only >= 0 && i != only) continue;
-    Rng r(run_seed * 0x100000001b3ULL ^ hash(name) ^ (static_cast<std::uint64_t>(i) * 0x9e3779b97f4a7c15ULL));
+    Rng r(run_seed * dspile::kFnvPrime ^ hash(name) ^ (static_cast<std::uint64_t>(i) * 0x9e3779b97f4a7c15ULL));
     r.next();
     const std::string input = mutate(seeds[r.below(seeds.size())], r, dict);
     std::snprintf(g_current, sizeof g_current, "target %s case %ld (DSPILE_FUZZ_SEED=%lu DSPILE_FUZZ_CASE=%ld)",

@@ -16,7 +16,7 @@ function(dspile_add_libfuzzer)
   target_compile_options(fuzz_${F_NAME} PRIVATE ${DSPILE_LIBFUZZER_FLAGS})
   target_link_options(fuzz_${F_NAME} PRIVATE ${DSPILE_LIBFUZZER_FLAGS})
   target_include_directories(fuzz_${F_NAME} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/closure/src)
-  target_link_libraries(fuzz_${F_NAME} PRIVATE ${F_LIBS})
+  target_link_libraries(fuzz_${F_NAME} PRIVATE dspile_common ${F_LIBS})
 endfunction()
 
 dspile_add_libfuzzer(NAME shellfe_input SOURCES fuzz_shellfe_input.cpp LIBS shellfe_lib)
