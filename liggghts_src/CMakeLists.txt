@@ -33,7 +33,7 @@ target_include_directories(dspile_liggghts PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/commands
   ${DSPILE_STYLE_DIR}            # before the system headers: our generated style_*.h
   ${LIGGGHTS_INCLUDE_DIR})
-target_link_libraries(dspile_liggghts PUBLIC ${LIGGGHTS_LIBRARY} MPI::MPI_CXX)
+target_link_libraries(dspile_liggghts PUBLIC ${LIGGGHTS_LIBRARY} MPI::MPI_CXX PRIVATE dspile_common)
 if(TARGET dspile_coupling)
   target_link_libraries(dspile_liggghts PUBLIC dspile_coupling)
 endif()

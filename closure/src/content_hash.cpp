@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "closure_error.h"
-#include "substitute.h"
+#include <dspile/substitute.h>
 
 namespace closure {
 
@@ -36,7 +36,7 @@ namespace {
 
 // ${var} and $x from the input's own index variables (and the -var values given), as LIGGGHTS expands them
 std::string substitute_names(const std::string& s, const std::map<std::string, std::string>& vars) {
-  return substitute(
+  return dspile::substitute(
       s,
       [&](const std::string& name) -> std::optional<std::string> {
         auto it = vars.find(name);

@@ -15,7 +15,7 @@
 
 #include "closure_error.h"
 #include "content_hash.h"
-#include "substitute.h"
+#include <dspile/substitute.h>
 
 namespace closure {
 namespace {
@@ -151,7 +151,7 @@ std::string ModelRunner::command(const RunRequest& r, const std::string& out_dir
   if (open != std::string::npos && t.find('}', open) == std::string::npos)
     throw ClosureError(setup_.file + ": [model] command uses ${" + t.substr(open + 2) +
                        " without a closing }, which is neither a [params] key nor seed, lmp, out, effect_vars");
-  return substitute(t, [&](const std::string& name) -> std::optional<std::string> {
+  return dspile::substitute(t, [&](const std::string& name) -> std::optional<std::string> {
     auto it = v.find(name);
     if (it == v.end())
       throw ClosureError(setup_.file + ": [model] command uses ${" + name +
@@ -242,7 +242,7 @@ std::vector<RunResult> ModelRunner::run(const std::vector<RunRequest>& requests)
   for (auto& r : main_runs) {
     const std::string path = prepared[prep_of_key.at(key(preparation_of(r)))].folder + "/" + setup_.prepare_output;
     for (const auto& kv : setup_.prepare_pass) {
-      r.vars[kv.first] = substitute(kv.second, [&](const std::string& name) -> std::optional<std::string> {
+      r.vars[kv.first] = dspile::substitute(kv.second, [&](const std::string& name) -> std::optional<std::string> {
         if (name == "prepared") return path;
         return std::nullopt;
       });

@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "closure_error.h"
-#include "substitute.h"
+#include <dspile/substitute.h>
 #include "trim.h"
 
 namespace closure {
@@ -19,7 +19,7 @@ std::string where(const ConfigFile& c, int line) { return c.file + ":" + std::to
 
 // Environment variables in ${NAME} form (for paths such as ${DSPILE_LMP}); other ${...} stay for the runner.
 std::string expand_env(const std::string& s) {
-  return substitute(s, [](const std::string& name) -> std::optional<std::string> {
+  return dspile::substitute(s, [](const std::string& name) -> std::optional<std::string> {
     const char* v = std::getenv(name.c_str());
     if (!v) return std::nullopt;
     return std::string(v);

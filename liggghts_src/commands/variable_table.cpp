@@ -3,6 +3,8 @@
 
 #include <unistd.h>
 
+#include <dspile/substitute.h>  // the project's one ${name} substitution
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -133,24 +135,6 @@ bool is_prime(long long n) {
   for (long long d = 3; d * d <= n; d += 2)
     if (n % d == 0) return false;
   return true;
-}
-
-// ${name} replaced by the variable's value (left as it is if the variable is not defined).
-std::string expand(const std::string &s, const Lookup &lookup) {
-  std::string out;
-  size_t i = 0;
-  while (i < s.size()) {
-    size_t open = s.find("${", i);
-    if (open == std::string::npos) break;
-    size_t close = s.find('}', open);
-    if (close == std::string::npos) break;
-    out += s.substr(i, open - i);
-    std::string name = s.substr(open + 2, close - open - 2);
-    std::optional<std::string> v = lookup ? lookup(name) : std::nullopt;
-    out += v ? *v : s.substr(open, close - open + 1);
-    i = close + 1;
-  }
-  return out + s.substr(i);
 }
 
 std::string replace_all(std::string s, const std::string &from, const std::string &to) {
@@ -349,7 +333,11 @@ bool check_value(const Row &row, const std::string &value, const Lookup &lookup,
         ok = ok || value == alt;
         continue;
       }
-      std::string tmpl = expand(alt, lookup);
+      // ${name} replaced by the variable's value; an unknown one stays as written
+      std::string tmpl = dspile::substitute(alt, [&](const std::string &name) -> std::optional<std::string> {
+        if (!lookup) return std::nullopt;
+        return lookup(name);
+      });
       std::error_code ec;
       ok = ok || (!value.empty() && fs::is_regular_file(replace_all(tmpl, "%", value), ec));
       std::vector<std::string> have = existing_values(tmpl);

@@ -1,11 +1,12 @@
-// The one `${name}` substitution of the closure tool: set-up paths (${DSPILE_LMP} from the environment), the
-// [model] command template, the prepared-packing path, and the include paths of LIGGGHTS inputs (which also know
-// the one-letter form $x) all go through it.
+// The project's one `${name}` substitution. The closure tool's set-up paths (${DSPILE_LMP} from the environment),
+// its [model] command template, the prepared-packing path and the include paths of LIGGGHTS inputs (which also
+// know the one-letter form $x) go through it, and so do the file templates of the inputs' variable tables
+// (liggghts_src/commands/variable_table.cpp).
 #pragma once
 #include <optional>
 #include <string>
 
-namespace closure {
+namespace dspile {
 
 // Replaces every ${name} in `text` by lookup(name) (a std::optional<std::string>); a name the lookup does not know
 // (std::nullopt) and an unterminated "${" stay as written, so a later pass can still fill them. With
@@ -39,4 +40,4 @@ std::string substitute(const std::string& text, Lookup&& lookup, bool one_letter
   return out;
 }
 
-}  // namespace closure
+}  // namespace dspile
