@@ -100,18 +100,6 @@ struct SnesCallbacks {
     PetscFunctionReturn(0);
   }
 
-  // Forces a new Jacobian at the next SNESComputeJacobian (lag -2: PETSc forms it and then sets lag -1; the
-  // configured lag is restored at the next iteration).
-  static PetscErrorCode force_new_jacobian(SNES snes, Solver::SnesContext &c) {
-    PetscInt lag;
-    PetscFunctionBeginUser;
-    PetscCall(SNESGetLagJacobian(snes, &lag));
-    if (lag == 1 || lag == -2) PetscFunctionReturn(0);
-    PetscCall(SNESSetLagJacobian(snes, -2));
-    c.restore_lag = true;
-    PetscFunctionReturn(0);
-  }
-
   // Start of every iteration, before the Jacobian: the rebase (see the top of the file) and the tangent refresh.
   static PetscErrorCode update(SNES snes, PetscInt step) {
     void *ctx;
@@ -119,14 +107,7 @@ struct SnesCallbacks {
     PetscCall(SNESGetApplicationContext(snes, &ctx));
     Solver &s = *static_cast<Solver *>(ctx);
     Solver::SnesContext &c = *s.snes_ctx_;
-    if (c.restore_lag) {
-      PetscInt lag;
-      PetscCall(SNESGetLagJacobian(snes, &lag));
-      if (lag == -1) {
-        PetscCall(SNESSetLagJacobian(snes, c.lag));
-        c.restore_lag = false;
-      }
-    }
+    PetscCall(detail::restore_lagged_jacobian(snes, c.lag, &c.restore_lag));
     if (step > 0) {
       Vec x;
       PetscBool same = PETSC_FALSE;
@@ -138,9 +119,10 @@ struct SnesCallbacks {
       PetscCall(VecSet(c.x_eval, 0.0));
       c.eval_valid = same;
       // modified Newton's refresh: the kept tangent reduced the residual by less than the ratio
-      if (c.refresh && c.lag > 1 && !(c.tested < s.tangent_refresh_ * c.prev_tested)) PetscCall(force_new_jacobian(snes, c));
+      if (c.refresh && c.lag > 1 && !(c.tested < s.tangent_refresh_ * c.prev_tested))
+        PetscCall(detail::force_new_jacobian(snes, &c.restore_lag));
     } else if (!s.matrix_valid_) {
-      PetscCall(force_new_jacobian(snes, c));  // changed interface springs (not persisting) or a restored state
+      PetscCall(detail::force_new_jacobian(snes, &c.restore_lag));  // changed interface springs (not persisting) or a restored state
     }
     PetscFunctionReturn(0);
   }

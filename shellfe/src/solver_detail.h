@@ -53,6 +53,32 @@ inline SNESConvergedReason newton_verdict(bool linear_failed, double residual, b
   return SNES_CONVERGED_ITERATING;
 }
 
+// Modified Newton on a SNES with a lagged Jacobian (both PETSc drivers: snes_driver.cpp, ts_driver.cpp). Forces a
+// new Jacobian at the next SNESComputeJacobian: lag -2, which PETSc forms once and then turns into -1 (never again);
+// restore_lagged_jacobian puts the configured lag back once that has happened. Nothing to force with lag 1 (a new
+// Jacobian every iteration) or when one is forced already.
+inline PetscErrorCode force_new_jacobian(SNES snes, bool *restore_lag) {
+  PetscInt lag;
+  PetscFunctionBeginUser;
+  PetscCall(SNESGetLagJacobian(snes, &lag));
+  if (lag == 1 || lag == -2) PetscFunctionReturn(0);
+  PetscCall(SNESSetLagJacobian(snes, -2));
+  *restore_lag = true;
+  PetscFunctionReturn(0);
+}
+
+inline PetscErrorCode restore_lagged_jacobian(SNES snes, PetscInt configured_lag, bool *restore_lag) {
+  PetscInt lag;
+  PetscFunctionBeginUser;
+  if (!*restore_lag) PetscFunctionReturn(0);
+  PetscCall(SNESGetLagJacobian(snes, &lag));
+  if (lag == -1) {
+    PetscCall(SNESSetLagJacobian(snes, configured_lag));
+    *restore_lag = false;
+  }
+  PetscFunctionReturn(0);
+}
+
 }  // namespace detail
 
 // Generalized-alpha coefficients and the start-of-step state (Chung & Hulbert 1993, J. Appl. Mech. 60:371): set by
@@ -75,6 +101,18 @@ struct Solver::TsContext {
   std::string linear_failure, ksp_reason;
   std::string refused;  // why the residual or the tangent could not be evaluated (ts_driver.cpp), for advance's
                         // exception
+  // modified Newton (tangent_reuse K > 0, nonlinear): the SNES's lagged Jacobian, as in SnesContext below
+  double tested = 0, prev_tested = 0, tested_gap = 0;  // relative residual and gap at the last two tests
+  PetscInt jacobian_iter = -1;   // the SNES iteration at which the Jacobian was last formed (this step)
+  double jacobian_shift = -1;    // TSALPHA2's shift the Jacobian in A_ was formed with
+  bool taken_back = false;       // the line search took this iteration's correction back
+  std::vector<Vec3> u_back, th_back;  // the configuration before a correction with a kept Jacobian
+  std::vector<Mat3> R_back;
+  std::vector<double> inc_back;
+  PetscInt lag = 1;              // -shell_snes_lag_jacobian as configured, restored after a forced new Jacobian
+  bool restore_lag = false;      // a new Jacobian was forced (lag -2): restore `lag` once it is formed
+  PetscBool persists = PETSC_FALSE;  // the Jacobian is kept across steps (-shell_snes_lag_jacobian_persists)
+  PetscBool refresh = PETSC_TRUE;    // -shell_snes_lag_refresh: a new Jacobian when an iteration converges slowly
 };
 
 // What the SNES driver's callbacks (snes_driver.cpp) share during one static solve.

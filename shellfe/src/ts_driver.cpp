@@ -24,6 +24,13 @@
 //   with respect to X_a is K + shift_A M, TSALPHA2's shift (TSSetI2Jacobian), assembled as the operator with
 //   c_stiff = 1, c_mass = shift_A.
 // Convergence test, checks after each linear solve and the failure message are the hand-written driver's.
+// Modified Newton (nonlinear, the input's tangent_reuse K > 0), as the SNES static driver (snes_driver.cpp): the
+// TS's SNES keeps its Jacobian for K + 1 iterations (-shell_snes_lag_jacobian K+1), across steps
+// (-shell_snes_lag_jacobian_persists, on with -shell_tangent_reuse_persists); a new one is forced (converged below)
+// when an iteration reduced the residual by less than -shell_tangent_refresh_ratio, and at the start of a step whose
+// operator in A_ is not the TS's (changed interface springs that do not persist, a static solve, a restored state,
+// another shift); a correction with a kept Jacobian that made the residual grow is taken back (line_search). A new
+// Jacobian after changed interface springs re-uses the last element tangents (-shell_tangent_spring_refresh).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -104,12 +111,20 @@ struct TsCallbacks {
   }
 
   // dF/dX_a + shift_A dF/dA_a = K + shift_A M at the solver's configuration (the constraint rows row_scale).
-  static PetscErrorCode jacobian(TS, PetscReal, Vec, Vec, Vec, PetscReal, PetscReal shift_a, Mat, Mat, void *ctx) {
+  static PetscErrorCode jacobian(TS ts, PetscReal, Vec, Vec, Vec, PetscReal, PetscReal shift_a, Mat, Mat, void *ctx) {
     Solver &s = *static_cast<Solver *>(ctx);
+    Solver::TsContext &c = *s.ts_ctx_;
     std::vector<double> f;
+    SNES snes;
     PetscFunctionBeginUser;
+    PetscCall(TSGetSNES(ts, &snes));
+    PetscCall(SNESGetIterationNumber(snes, &c.jacobian_iter));
+    c.jacobian_shift = shift_a;
     try {
-      s.internal(f, true, 1, shift_a);  // linear analyses: assembled once per shift, then reused (assembly.cpp)
+      if (s.spring_refresh_ && s.springs_changed_ && s.struct_valid_ && s.struct_ck_ == 1 && s.struct_cm_ == shift_a)
+        s.refresh_springs();  // the last element tangents with the new interface springs (nonlinear_driver.cpp)
+      else
+        s.internal(f, true, 1, shift_a);  // linear analyses: assembled once per shift, then reused (assembly.cpp)
     } catch (const std::exception &e) {  // (as in residual)
       s.ts_ctx_->refused = std::string("shellfe tangent: ") + e.what();
       SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "%s", s.ts_ctx_->refused.c_str());
@@ -118,7 +133,9 @@ struct TsCallbacks {
     PetscFunctionReturn(0);
   }
 
-  // The full Newton step, applied to the solver's configuration by Solver::update and summed in the unknown.
+  // The full Newton step, applied to the solver's configuration by Solver::update and summed in the unknown; taken
+  // back when it was made with a kept Jacobian that persists across steps and the residual grew (as the SNES static
+  // driver's line search): the configuration and the unknown stay, and converged() forces a new Jacobian.
   static PetscErrorCode line_search(SNESLineSearch ls, void *ctx) {
     Solver &s = *static_cast<Solver *>(ctx);
     Solver::TsContext &c = *s.ts_ctx_;
@@ -138,6 +155,8 @@ struct TsCallbacks {
     PetscCall(VecGetArrayRead(s.x_all_, &ya));
     for (int d = 0; d < s.ndof_; ++d) dx[d] = -ya[d];  // SNES's step is X - Y: the correction is -Y
     PetscCall(VecRestoreArrayRead(s.x_all_, &ya));
+    const bool kept_jacobian = c.jacobian_iter != it && c.persists;
+    if (kept_jacobian) c.u_back = s.u_, c.R_back = s.R_, c.th_back = s.theta_, c.inc_back = c.inc;
     s.update(dx);
     for (int d = 0; d < s.ndof_; ++d) c.inc[d] += dx[d];
     // the round-off floor of the hand-written driver: a correction after the first below 1e-10 of the displacements
@@ -148,6 +167,17 @@ struct TsCallbacks {
     }
     c.negligible = it > 0 && dmax <= 1e-10 * std::max(umax, 1e-9 * s.model_scale());
     PetscCall(SNESComputeFunction(snes, W, G));
+    if (kept_jacobian && c.residual > c.tested) {
+      if (s.verbose_ && s.rank_ == 0) std::printf("shellfe:   correction with the kept Jacobian taken back\n");
+      s.u_ = c.u_back, s.R_ = c.R_back, s.theta_ = c.th_back, c.inc = c.inc_back;
+      c.residual = c.tested, c.gap = c.tested_gap;  // of X, which stays (and so does F)
+      c.negligible = false;
+      c.taken_back = true;
+      PetscCall(SNESLineSearchGetNorms(ls, &xnorm, &fnorm, &ynorm));
+      PetscCall(SNESLineSearchSetNorms(ls, xnorm, fnorm, 0.0));
+      PetscCall(SNESLineSearchSetReason(ls, SNES_LINESEARCH_SUCCEEDED));
+      PetscFunctionReturn(0);
+    }
     PetscCall(VecCopy(W, X));
     PetscCall(VecCopy(G, F));
     PetscCall(VecNorm(X, NORM_2, &xnorm));
@@ -172,10 +202,20 @@ struct TsCallbacks {
       PetscFunctionReturn(0);
     }
     PetscCall(SNESGetTolerances(snes, &atol, &rtol, &stol, &maxit, &maxf));
+    c.prev_tested = it == 0 ? 0.0 : c.tested;
+    c.tested = c.residual, c.tested_gap = c.gap;
+    const bool taken_back = c.taken_back;
+    c.taken_back = false;
     if (s.verbose_ && s.rank_ == 0)
       std::printf("shellfe:   ts newton %d  relative residual %.3e  constraint gap %.3e\n", (int)it, c.residual, c.gap);
-    *reason = detail::newton_verdict(!c.linear_failure.empty(), c.residual, c.rn2 == 0, c.negligible,
+    *reason = detail::newton_verdict(!c.linear_failure.empty(), c.residual, c.rn2 == 0 && !taken_back, c.negligible,
                                      s.problem_.analysis.tol, c.gap, 1e-12 * s.model_scale(), it, maxit);
+    if (*reason != SNES_CONVERGED_ITERATING) PetscFunctionReturn(0);
+    // modified Newton: the Jacobian of the next iteration (SNESComputeJacobian comes after this test)
+    PetscCall(detail::restore_lagged_jacobian(snes, c.lag, &c.restore_lag));
+    const bool stale_operator = !s.matrix_valid_ || s.matrix_ck_ != 1 || s.matrix_cm_ != c.jacobian_shift;
+    const bool slow = it > 0 && c.refresh && c.lag > 1 && !(c.tested < s.tangent_refresh_ * c.prev_tested);
+    if ((it == 0 && stale_operator) || slow || taken_back) PetscCall(detail::force_new_jacobian(snes, &c.restore_lag));
     PetscFunctionReturn(0);
   }
 
@@ -221,7 +261,15 @@ PetscErrorCode Solver::setup_ts() {
   PetscCall(SNESLineSearchShellSetUserFunc(ls, TsCallbacks::line_search, this));
   PetscCall(SNESGetKSP(snes, &ksp));
   PetscCall(KSPSetPostSolve(ksp, TsCallbacks::post_solve, this));
+  // modified Newton of the shellfe options, as PETSc's lag (the PETSc options read below override)
+  const bool modified = an.nonlinear && tangent_reuse_ > 0;
+  PetscCall(SNESSetLagJacobian(snes, modified ? tangent_reuse_ + 1 : 1));
+  ts_ctx_->persists = modified && tangent_persists_ ? PETSC_TRUE : PETSC_FALSE;
+  PetscCall(PetscOptionsGetBool(NULL, "shell_", "-snes_lag_jacobian_persists", &ts_ctx_->persists, NULL));
+  PetscCall(SNESSetLagJacobianPersists(snes, ts_ctx_->persists));
   PetscCall(TSSetFromOptions(ts_));  // also the SNES's and the KSP's options (same prefix)
+  PetscCall(SNESGetLagJacobian(snes, &ts_ctx_->lag));
+  PetscCall(PetscOptionsGetBool(NULL, "shell_", "-snes_lag_refresh", &ts_ctx_->refresh, NULL));
   PetscCall(TSGetType(ts_, &type));
   if (std::string(type) != TSALPHA2)
     throw Error(std::string("-shell_ts_type ") + type + ": the TS dynamic driver (-shell_dynamic ts) is " + TSALPHA2 +
@@ -258,6 +306,8 @@ SolveInfo Solver::ts_step(const std::vector<double> &fe, const std::vector<doubl
   c.refused.clear();
   c.negligible = false;
   c.start_phase = false;
+  c.taken_back = false;
+  c.jacobian_iter = -1;  // no Jacobian formed in this step yet (a kept one is of an earlier step)
   SNESConvergedReason reason = SNES_CONVERGED_ITERATING;
   TSConvergedReason ts_reason;
   PetscInt its = 0;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <memory>
+#include <random>
 #include <string>
 
 #include "benchmarks.h"
@@ -250,4 +251,93 @@ TEST(ShellDynamicDrivers, TsRefusesWhatBypassesItsUpdate) {
   PetscOptionsClearValue(NULL, "-shell_snes_test_jacobian");
   PetscOptionsClearValue(NULL, "-shell_snes_test_jacobian_view");
   PetscOptionsClearValue(NULL, "-shell_dynamic");
+}
+
+// Modified Newton in the TS driver (ts_driver.cpp): the input's tangent_reuse kept as PETSc's lagged Jacobian, as
+// in a coupled run, where the partner sets new interface springs before every step. The released co-rotational
+// cantilever (tip deflection 0.1 of the length) with springs that change at every step (a third of the nodes
+// without, the rest up to 0.2 of the tip stiffness 3 E I / L^3 shared among the nodes) is run by full Newton
+// (hand-written driver, tangent_reuse 0) and by modified Newton (tangent_reuse 100, the partner's) with both
+// drivers. Every step converges to tol 1e-8 on the residual, so the modified runs must follow full Newton's
+// history to about that (1e-6 of the largest displacement), with fewer element tangents than full Newton, and the
+// two drivers' modified Newton must do the same work. The TS driver ran full Newton whatever tangent_reuse said
+// before. Measured: differences 1.7e-10 (both modified runs) and 6e-14 (TS full Newton); iterations / element
+// tangents / spring refreshes 487 / 487 / 0 full Newton, 1003 / 182 / 158 native and 970 / 186 / 158 TS modified.
+struct SpringRun {
+  std::vector<std::vector<Vec3>> u;
+  int iterations = 0, tangents = 0, refreshes = 0;  // element tangents formed, spring refreshes
+};
+static SpringRun run_with_changing_springs(const char *driver, int tangent_reuse, int steps) {
+  const double L = 0.2, b = 0.02, t = 0.002, E = 7e10, rho = 2700, I = b * t * t * t / 12;
+  const double kb = 3 * E * I / (L * L * L);
+  Problem p = cantilever(L, b, t, E, 0.0, 10, 1);
+  p.density = rho;
+  p.analysis.nonlinear = true;
+  p.analysis.rho_inf = 0.8;
+  p.analysis.tangent_reuse = tangent_reuse;
+  add_tip_load(p, UZ, 7.0);
+  const double f1 = 1.875104 * 1.875104 / (2 * M_PI * L * L) * std::sqrt(E * I / (rho * b * t)), dt = 1 / f1 / 80;
+  PetscOptionsSetValue(NULL, "-shell_dynamic", driver);
+  SpringRun r;
+  {
+    Solver s(p, PETSC_COMM_WORLD);
+    s.solve_static(4);
+    s.set_load_factor(0.0);
+    const int N = s.num_nodes();
+    std::mt19937 rng(20261221);
+    std::uniform_real_distribution<double> uni(0.0, 1.0);
+    const int t0 = petsc_event_count("ShellTangent"), r0 = petsc_event_count("ShellSpringRefresh");
+    for (int k = 0; k < steps; ++k) {
+      std::vector<double> ks(3 * N, 0.0), u0(3 * N, 0.0);
+      for (int n = 0; n < N; ++n) {
+        const double x = uni(rng);
+        ks[3 * n + 2] = x < 1.0 / 3 ? 0.0 : 0.2 * kb * x / N;
+      }
+      s.set_interface_springs(ks, u0);
+      r.iterations += s.advance(dt).iterations;
+      r.u.push_back(s.displacements());
+    }
+    r.tangents = petsc_event_count("ShellTangent") - t0;
+    r.refreshes = petsc_event_count("ShellSpringRefresh") - r0;
+  }
+  PetscOptionsClearValue(NULL, "-shell_dynamic");
+  return r;
+}
+
+TEST(ShellDynamicDrivers, TsModifiedNewtonFollowsFullNewtonWithChangingSprings) {
+  ASSERT_EQ(PetscLogDefaultBegin(), 0);  // the event counts (tangents)
+  const int steps = 160;                 // two periods
+  const SpringRun full = run_with_changing_springs("native", 0, steps);
+  const SpringRun ts_full = run_with_changing_springs("ts", 0, steps);
+  const SpringRun native_mod = run_with_changing_springs("native", 100, steps);
+  const SpringRun ts_mod = run_with_changing_springs("ts", 100, steps);
+  auto difference = [&](const SpringRun &a) {
+    double d = 0, m = 0;
+    for (int k = 0; k < steps; ++k)
+      for (size_t n = 0; n < a.u[k].size(); ++n)
+        d = std::max(d, (a.u[k][n] - full.u[k][n]).norm()), m = std::max(m, full.u[k][n].norm());
+    return d / m;
+  };
+  double wmax = 0;
+  for (const auto &u : full.u) wmax = std::max(wmax, u.back().norm());
+  const double d_ts_full = difference(ts_full), d_native = difference(native_mod), d_ts = difference(ts_mod);
+  if (rank() == 0)
+    std::printf("changing springs, %d steps: iterations / element tangents / spring refreshes: native full %d / %d / "
+                "%d, ts full %d / %d / %d, native modified %d / %d / %d, ts modified %d / %d / %d; largest difference "
+                "from full Newton / largest displacement: ts full %.1e, native modified %.1e, ts modified %.1e\n",
+                steps, full.iterations, full.tangents, full.refreshes, ts_full.iterations, ts_full.tangents,
+                ts_full.refreshes, native_mod.iterations, native_mod.tangents, native_mod.refreshes, ts_mod.iterations,
+                ts_mod.tangents, ts_mod.refreshes, d_ts_full, d_native, d_ts);
+  EXPECT_GT(wmax, 0.05 * 0.2);  // the co-rotational regime the test claims (the tip, 0.2 m strip)
+  EXPECT_GT(full.tangents, 0);  // the counts are logged
+  EXPECT_LT(d_ts_full, 1e-9);   // the two drivers, full Newton (as TsAgreesWithNativeWithNumericalDamping)
+  EXPECT_LT(d_native, 1e-6);
+  EXPECT_LT(d_ts, 1e-6);
+  // modified Newton: fewer element tangents than full Newton (the kept one and the spring refreshes serve)
+  EXPECT_LT(native_mod.tangents, full.tangents / 2);
+  EXPECT_LT(ts_mod.tangents, ts_full.tangents / 2);
+  EXPECT_GT(ts_mod.refreshes, 0);
+  // the same method in both drivers: the same work within 10 % (residuals that land within round-off of a test)
+  EXPECT_NEAR(ts_mod.tangents, native_mod.tangents, 0.1 * native_mod.tangents);
+  EXPECT_NEAR(ts_mod.iterations, native_mod.iterations, 0.1 * native_mod.iterations);
 }
