@@ -44,6 +44,9 @@ if(TARGET shellfe_lib)
     OPTIONS --particles=800 --d-end=0.002 --ckpt-every=4000 PROCESSORS 2 LABELS coupling)
   dspile_add_pytest(NAME coupling_hload_resume_prep FILE ${CMAKE_CURRENT_SOURCE_DIR}/run_hload_resume_prep.py
     OPTIONS --particles=2000 --d-end=0.001 --ckpt-every=4000 PROCESSORS 3 LABELS coupling)
+  # the same for the wall compression (prep_method walls, gravity 0: the other coupled tests' preparation)
+  dspile_add_pytest(NAME coupling_hload_resume_prep_walls FILE ${CMAKE_CURRENT_SOURCE_DIR}/run_hload_resume_prep.py
+    OPTIONS --particles=800 --d-end=0.002 --ckpt-every=4000 --prep-method=walls PROCESSORS 3 LABELS coupling)
   dspile_add_pytest(NAME coupling_hload_signal FILE ${CMAKE_CURRENT_SOURCE_DIR}/run_hload_signal.py
     OPTIONS --particles=800 --d-end=0.002 --ckpt-every=4000 PROCESSORS 3 LABELS coupling)
   dspile_add_pytest(NAME coupling_interval_convergence FILE ${CMAKE_CURRENT_SOURCE_DIR}/run_interval_convergence.py

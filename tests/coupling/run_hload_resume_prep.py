@@ -2,14 +2,20 @@
 preparation, by SIGKILL in the radius growth or by SIGTERM in the confinement, resumed from its newest checkpoint
 (scripts/resume_point.py --lmp-vars, in.hload -var resume_prep S) against the same run uninterrupted.
 
-Runs (1 DEM rank unless said, N particles Toyoura x36, head travel D_END, the main job's preparation: radius
-expansion and gravity, plates shell with the tests' coarser mesh, a checkpoint every CKPT steps):
+Runs (1 DEM rank unless said, N particles Toyoura x36, head travel D_END, plates shell with the tests' coarser mesh,
+a checkpoint every CKPT steps). The preparation (--prep-method) is the main job's (expand: radius expansion, gravity:
+HLOAD_PREP_SETUP) or the wall compression without gravity of the other coupled tests (walls: HLOAD_TEST_SETUP,
+checkpointed from the insertion, all in the confinement stage):
   whole    uninterrupted;
   single   uninterrupted, ckpt_every 0: no checkpoint;
-  killed   SIGKILL to every process of the run (mpirun, lmp) a random moment after a randomly chosen one
-           of the growth's checkpoints, then resumed in its folder from its newest checkpoint, step S;
-  term     SIGTERM to mpirun alone (a batch system's time limit, `kill`) a random moment into the confinement: the
-           run writes the checkpoint of the step it stops at and ends; then resumed from it;
+  killed   SIGKILL to every process of the run (mpirun, lmp) a random moment into a randomly chosen run of the
+           preparation (expand: of the growth; walls: one of the confinement's 10000-step runs after its first),
+           then resumed in its folder from its newest checkpoint, step S;
+  term     SIGTERM to mpirun alone (a batch system's time limit, `kill`) a random moment into the confinement
+           (expand: its first run; walls: a random one of its runs 3 to 5): the run writes the checkpoint of the
+           step it stops at and ends; then resumed from it;
+  killed_at_boundary  (walls) as killed with a checkpoint every 10000 steps, the confinement's run length: the
+           newest checkpoint lies at the end of a run;
   split    for each of the two, as `single` with the preparation's run under way at S split there (prep_split):
            a run boundary at S in one process, the scale of what a restart may do (run_hload_resume.py);
   ranks2   as `whole` on 2 DEM ranks: the scale of DEM's scatter (another summation order from the start);
@@ -20,6 +26,8 @@ Checks:
   * `whole` kept the two newest preparation checkpoints and logged its preparation's runs; `single` wrote none;
   * resume_point.py finds the preparation's checkpoint of the stage stopped in (growth, confinement) and says
     `-var resume_prep S`; a resume with another setting is refused, naming the variable;
+  * killed_at_boundary resumed is the uninterrupted run, every CSV to all digits (the servo walls' velocities
+    through fix mesh/servo/state);
   * term: the run stops by itself at a step S with fix checkpoint's line, and its checkpoint is complete;
   * each resumed run (killed, term, term_on2ranks) ends cleanly, and its load_displacement.csv has the uninterrupted run's rows: as many, none
     lost or repeated, at the same head displacements;
@@ -30,8 +38,9 @@ Checks:
     32000 / 36000 / 48000 and confinement step 56000, the largest load difference was 2.09 / 1.26 / 0.045 /
     0.029 N against 1.75 / 1.53 / 0.068 / 0.23 N for the run split there and 3.9 N for 2 ranks (36.3 N at the
     end): the first of them lies above the split run's alone.
-usage: python3 -m pytest run_hload_resume_prep.py --particles N --d-end D_END --ckpt-every CKPT   (lmp, shellfe,
-       mpiexec from DSPILE_LMP / DSPILE_SHELLFE / DSPILE_MPIEXEC). The runs are module fixtures.
+usage: python3 -m pytest run_hload_resume_prep.py --particles N --d-end D_END --ckpt-every CKPT
+       [--prep-method expand|walls]   (lmp, shellfe, mpiexec from DSPILE_LMP / DSPILE_SHELLFE / DSPILE_MPIEXEC).
+       The runs are module fixtures.
 """
 import os
 import random
@@ -44,8 +53,8 @@ import time
 
 import pytest
 
-from dspile_checks import (HLOAD_PREP_SETUP, SRC, hload_checkpoint_size, hload_cmd, kill_session, read_csv, run,
-                           run_hload)
+from dspile_checks import (HLOAD_PREP_SETUP, HLOAD_TEST_SETUP, SRC, hload_checkpoint_size, hload_cmd, kill_session,
+                           option, read_csv, run, run_hload)
 
 GUARD = 600.0
 RESUME_POINT = os.path.join(SRC, 'scripts', 'resume_point.py')
@@ -60,13 +69,22 @@ def size(request):
 
 
 @pytest.fixture(scope='module')
+def method(request):
+    """the preparation method (--prep-method), its set-up of the runs and the stages its checkpoints cover"""
+    name = option(request.config, 'prep_method')
+    if name == 'walls':
+        return dict(name=name, setup=HLOAD_TEST_SETUP, stages={'confinement'})
+    return dict(name=name, setup=HLOAD_PREP_SETUP, stages={'growth', 'confinement'})
+
+
+@pytest.fixture(scope='module')
 def top(tmp_path_factory):
     return str(tmp_path_factory.mktemp('hload_resume_prep'))
 
 
-def prep_run(tag, top, size, *extra, np=1):
+def prep_run(tag, top, size, method, *extra, np=1):
     n, d_end, _ = size
-    out, rc, text = run_hload(tag, top, n, d_end, *extra, guard=GUARD, np=np, setup=HLOAD_PREP_SETUP)
+    out, rc, text = run_hload(tag, top, n, d_end, *extra, guard=GUARD, np=np, setup=method['setup'])
     assert rc == 0, f'run {tag} did not end cleanly (exit {rc}):\n' + text[-2000:]
     return out
 
@@ -82,18 +100,18 @@ def largest_difference(rows, reference):
 
 
 @pytest.fixture(scope='module')
-def whole(size, top):
-    return prep_run('whole', top, size, *size[2])
+def whole(size, top, method):
+    return prep_run('whole', top, size, method, *size[2])
 
 
 @pytest.fixture(scope='module')
-def single(size, top):
-    return prep_run('single', top, size, '-var', 'ckpt_every', '0')
+def single(size, top, method):
+    return prep_run('single', top, size, method, '-var', 'ckpt_every', '0')
 
 
 @pytest.fixture(scope='module')
-def ranks2(size, top, whole):
-    out = prep_run('ranks2', top, size, *size[2], np=2)
+def ranks2(size, top, method, whole):
+    out = prep_run('ranks2', top, size, method, *size[2], np=2)
     return largest_difference(load_rows(out), load_rows(whole))
 
 
@@ -103,14 +121,14 @@ def test_checkpoints_do_not_change_the_run(whole, single):
         assert a == b, f'{name} differs with and without the preparation\'s checkpoints'
 
 
-def test_checkpoint_files(whole, single):
+def test_checkpoint_files(whole, single, method):
     ck = os.listdir(os.path.join(whole, 'checkpoint'))
     prep = [f for f in ck if re.fullmatch(r'prep_\d+\.restart', f)]
     assert len(prep) == 2, f'{len(prep)} preparation checkpoints kept, wanted the two newest: {ck}'
     assert 'preparation.settings' in ck and 'prep_runs.txt' in ck, f'the preparation\'s settings or runs\' log missing: {ck}'
     runs = [l.split() for l in open(os.path.join(whole, 'checkpoint', 'prep_runs.txt')) if not l.startswith('#')]
     stages = {r[2] for r in runs}
-    assert stages == {'growth', 'confinement'}, f'the runs\' log has the stages {stages}'
+    assert stages == method['stages'], f'the runs\' log has the stages {stages}, wanted {method["stages"]}'
     assert all(int(a[1]) == int(b[0]) for a, b in zip(runs, runs[1:])), 'the logged runs do not follow each other'
     ck0 = os.listdir(os.path.join(single, 'checkpoint')) if os.path.isdir(os.path.join(single, 'checkpoint')) else []
     assert not [f for f in ck0 if f.startswith('prep')], f'ckpt_every 0 wrote preparation checkpoints: {ck0}'
@@ -128,14 +146,14 @@ def logged_runs(out, stage):
     return len([l for l in lines if l.split()[2:3] == [stage]])
 
 
-def stop_during_preparation(tag, top, size, sig, ready):
+def stop_during_preparation(tag, top, size, method, sig, ready):
     """starts the run in top/tag and sends sig once ready(folder) is true and a random delay of up to 0.3 s more
     has passed: SIGKILL to every process of the run, anything else to mpirun alone; returns (folder, exit
     status)"""
     n, d_end, ck = size
     out = os.path.join(top, tag)
     os.makedirs(out)
-    p = subprocess.Popen(hload_cmd(out, n, d_end, *ck, setup=HLOAD_PREP_SETUP), cwd=out, stdout=subprocess.DEVNULL,
+    p = subprocess.Popen(hload_cmd(out, n, d_end, *ck, setup=method['setup']), cwd=out, stdout=subprocess.DEVNULL,
                          stderr=subprocess.DEVNULL, start_new_session=True)
     delay = random.Random().uniform(0.0, 0.3)
     t0, when = time.time(), None
@@ -169,25 +187,30 @@ def resume_args(out):
 
 
 @pytest.fixture(scope='module')
-def killed(size, top):
-    """SIGKILL during the m-th run of the growth (m random in 10..80 of its 91 runs of 500 steps; the first
-    checkpoint, at step 8000, is written in the 8th)"""
-    m = random.Random().randint(10, 80)
+def killed(size, top, method):
+    """SIGKILL during the m-th run of the growth (expand: m random in 10..80 of its 91 runs of 500 steps; the first
+    checkpoint, at step 8000, is written in the 8th) or of the confinement (walls: m random in 2..5 of its 6 to 8
+    runs of 10000 steps, each with two checkpoints)"""
+    stage, first, last = ('confinement', 2, 5) if method['name'] == 'walls' else ('growth', 10, 80)
+    m = random.Random().randint(first, last)
 
     def ready(out):
-        return logged_runs(out, 'growth') >= m
-    out, rc = stop_during_preparation('killed', top, size, signal.SIGKILL, ready)
+        return logged_runs(out, stage) >= m
+    out, rc = stop_during_preparation('killed', top, size, method, signal.SIGKILL, ready)
     assert rc != 0, 'the killed run ended cleanly'
     args, said = resume_args(out)
-    assert args[:2] == ['-var', 'resume_prep'] and 'its growth run' in said, \
-        f'resume_point.py did not find a checkpoint of the growth: {args} {said}'
+    assert args[:2] == ['-var', 'resume_prep'] and f'its {stage} run' in said, \
+        f'resume_point.py did not find a checkpoint of the {stage}: {args} {said}'
     return out, int(args[2])
 
 
 @pytest.fixture(scope='module')
-def term(size, top):
-    """SIGTERM to mpirun a random moment into the confinement's first run (10000 steps)"""
-    out, rc = stop_during_preparation('term', top, size, signal.SIGTERM, lambda o: logged_runs(o, 'confinement') >= 1)
+def term(size, top, method):
+    """SIGTERM to mpirun a random moment into the confinement's first run (expand) or a random one of its runs 3 to
+    5 (walls; the first is the insertion's)"""
+    m = random.Random().randint(3, 5) if method['name'] == 'walls' else 1
+    out, rc = stop_during_preparation('term', top, size, method, signal.SIGTERM,
+                                      lambda o: logged_runs(o, 'confinement') >= m)
     text = '\n'.join(log_lines(out))
     m = STOP_LINE.search(text)
     assert rc != 0 and m, f'the run did not stop by itself after a checkpoint (exit {rc}):\n' + text[-1500:]
@@ -202,24 +225,59 @@ def term(size, top):
 
 
 @pytest.fixture(scope='module')
+def killed_at_boundary(size, top, method):
+    """walls: as killed, with a checkpoint every 10000 steps, the confinement's run length (its runs start at step
+    0), so that the newest checkpoint lies at the end of a run: SIGKILL during run m (random in 3..5), resumed from
+    step 10000 (m - 1)"""
+    if method['name'] != 'walls':
+        pytest.skip('expand: the growth runs of 500 steps start at step 4002, so no checkpoint lies at a run\'s end')
+    m = random.Random().randint(3, 5)
+    n, d_end, _ = size
+    at = (n, d_end, ['-var', 'ckpt_every', '10000'])
+    out, rc = stop_during_preparation('killed_at_boundary', top, at, method, signal.SIGKILL,
+                                      lambda o: logged_runs(o, 'confinement') >= m)
+    assert rc != 0, 'the killed run ended cleanly'
+    args, said = resume_args(out)
+    assert args[:2] == ['-var', 'resume_prep'] and int(args[2]) % 10000 == 0, \
+        f'resume_point.py did not find a checkpoint at the end of a confinement run: {args} {said}'
+    return out, int(args[2]), at
+
+
+def test_resumed_at_a_run_boundary_is_the_uninterrupted_run(size, method, whole, killed_at_boundary):
+    """A checkpoint at the end of a run, resumed: every step as the uninterrupted run's (a run boundary is there
+    in both), so the CSVs must be the same to all digits. The servo walls' velocities come back through fix
+    mesh/servo/state; without it the walls stood still for the resumed run's first step, and the loads ended
+    1.1 N of 24.4 N apart (measured on 800 particles resumed at step 40000)."""
+    out, s, at = killed_at_boundary
+    n, d_end, ck = at
+    rc, text, secs = run(hload_cmd(out, n, d_end, *ck, '-var', 'resume_prep', str(s), setup=method['setup']), out,
+                         GUARD)
+    print(f'resumed at the run boundary {s}: {secs:.1f} s')
+    assert rc == 0, f'the run resumed from step {s} did not end cleanly (exit {rc}):\n' + text[-2500:]
+    for name in CSV_FILES:
+        a, b = (open(os.path.join(o, name)).read() for o in (whole, out))
+        assert a == b, f'{name}: the run resumed at the run boundary {s} is not the uninterrupted run'
+
+
+@pytest.fixture(scope='module')
 def term_on2ranks(term, top):
     """a copy of the term run's folder, made before its resume: the checkpoint of 1 rank resumed on 2"""
     return os.path.join(top, 'term_on2ranks'), term[1], 2
 
 
-def test_resume_with_other_settings_refused(size, killed):
+def test_resume_with_other_settings_refused(size, method, killed):
     out, s = killed
     n, d_end, ck = size
     rc, text, _ = run(hload_cmd(out, n, d_end, *ck, '-var', 'resume_prep', str(s), '-var', 'fric', '0.5',
-                                setup=HLOAD_PREP_SETUP), out, GUARD)
+                                setup=method['setup']), out, GUARD)
     assert rc != 0 and 'variable fric = 0.5; allowed: 0.65' in text, \
         f'a resume with fric 0.5 was not refused naming it (exit {rc}):\n' + text[-1500:]
 
 
-def resumed(size, stopped):
+def resumed(size, method, stopped):
     out, s, np = (stopped + (1,))[:3]
     n, d_end, ck = size
-    rc, text, secs = run(hload_cmd(out, n, d_end, *ck, '-var', 'resume_prep', str(s), setup=HLOAD_PREP_SETUP,
+    rc, text, secs = run(hload_cmd(out, n, d_end, *ck, '-var', 'resume_prep', str(s), setup=method['setup'],
                                    np=np), out, GUARD)
     print(f'resumed from step {s} on {np} DEM rank(s): {secs:.1f} s')
     assert rc == 0, f'the run resumed from step {s} did not end cleanly (exit {rc}):\n' + text[-2500:]
@@ -228,22 +286,22 @@ def resumed(size, stopped):
 
 
 @pytest.fixture(scope='module')
-def splits(size, top):
+def splits(size, top, method):
     """step S -> the load rows of the run split at S (made once per step: term and term_on2ranks share one)"""
     made = {}
 
     def split_at(s):
         if s not in made:
-            made[s] = load_rows(prep_run(f'split_{s}', top, size, '-var', 'ckpt_every', '0', '-var', 'prep_split',
-                                         str(s)))
+            made[s] = load_rows(prep_run(f'split_{s}', top, size, method, '-var', 'ckpt_every', '0',
+                                         '-var', 'prep_split', str(s)))
         return made[s]
     return split_at
 
 
 @pytest.mark.parametrize('case', ['killed', 'term', 'term_on2ranks'])
-def test_resumed_preparation(request, size, whole, ranks2, splits, case):
+def test_resumed_preparation(request, size, method, whole, ranks2, splits, case):
     stopped = request.getfixturevalue(case)
-    rows, ref = resumed(size, stopped), load_rows(whole)
+    rows, ref = resumed(size, method, stopped), load_rows(whole)
     steps = [int(l.split(',')[0]) for l in open(os.path.join(stopped[0], 'load_displacement.csv')) if l[:1].isdigit()]
     assert len(steps) == len(set(steps)) == len(ref) and steps == sorted(steps), \
         f'{case}: rows lost or repeated: steps {steps}, {len(ref)} rows uninterrupted'

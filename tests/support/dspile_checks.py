@@ -56,6 +56,8 @@ OPTIONS = {
                          help='run_hload_ranks.py: also seed A on these DEM rank counts (bench/hload_ranks.sh: 4,8)'),
     '--ckpt-every': dict(default=None,
                          help='run_hload_resume.py, run_hload_signal.py: steps between checkpoints'),
+    '--prep-method': dict(default='expand', choices=['expand', 'walls'],
+                          help='run_hload_resume_prep.py: the preparation stopped and resumed (in.hload prep_method)'),
     '--psd': dict(default=None, help='run_hload_specimen.py: the size distribution'),
     '--analyse': dict(default=None, metavar='OUT',
                       help='run_hload_specimen.py: only check the folder OUT of an earlier run (dump_contacts 1)'),
