@@ -18,6 +18,9 @@
 
 #include "comm.h"
 #include "error.h"
+#include "force.h"
+#include "modify.h"
+#include "pair.h"
 #include "update.h"
 #include "write_restart.h"
 
@@ -156,8 +159,21 @@ std::string FixCheckpoint::write_checkpoint() {
   const double t0 = MPI_Wtime();
   const std::string file = prefix_ + "_" + std::to_string(static_cast<long long>(update->ntimestep)) + ".restart";
   std::string tmp = file + ".tmp";
-  // LIGGGHTS' writer, as its `restart N` output does it during a run (every rank takes part; rank 0 writes)
+  // The pair contact histories live in the neighbour list between two reneighbourings; LIGGGHTS copies them into
+  // the per-atom arrays that a restart file stores only at a reneighbouring (fix contacthistory's pre_exchange).
+  // Its `restart N` output forces a reneighbouring at the steps it writes, and the write_restart command calls
+  // setup_pre_exchange, which copies them if the pair computed since (the pair's computeflag, which the copy
+  // clears). A checkpoint at any other step would store the histories of the last reneighbouring. The copy is
+  // made here, and the flag put back afterwards: cleared, it would make the next run's set-up skip its own copy,
+  // which changed the run after a checkpoint at a run's last step (measured).
+  int dim = 0;
+  int *computeflag = force->pair ? static_cast<int *>(force->pair->extract("computeflag", dim)) : nullptr;
+  const int computed = computeflag ? *computeflag : 0;
+  for (int i = 0; i < modify->nfix; ++i)
+    if (std::strcmp(modify->fix[i]->style, "contacthistory") == 0) modify->fix[i]->setup_pre_exchange();
+  // LIGGGHTS' writer, as its `restart N` output uses it during a run (every rank takes part; rank 0 writes)
   WriteRestart(lmp).write(&tmp[0]);
+  if (computeflag) *computeflag = computed;
   int ok = 1;
   std::string why;
   if (comm->me == 0) {

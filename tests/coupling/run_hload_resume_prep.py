@@ -27,7 +27,7 @@ Checks:
   * resume_point.py finds the preparation's checkpoint of the stage stopped in (growth, confinement) and says
     `-var resume_prep S`; a resume with another setting is refused, naming the variable;
   * killed_at_boundary resumed is the uninterrupted run, every CSV to all digits (the servo walls' velocities
-    through fix mesh/servo/state);
+    through fix mesh/servo/state, the contact histories as the step left them: doc/fix_checkpoint.md);
   * term: the run stops by itself at a step S with fix checkpoint's line, and its checkpoint is complete;
   * each resumed run (killed, term, term_on2ranks) ends cleanly, and its load_displacement.csv has the uninterrupted run's rows: as many, none
     lost or repeated, at the same head displacements;
