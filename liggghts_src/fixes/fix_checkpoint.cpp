@@ -16,7 +16,9 @@
 #include <utility>
 #include <vector>
 
+#include "atom.h"
 #include "comm.h"
+#include "domain.h"
 #include "error.h"
 #include "force.h"
 #include "modify.h"
@@ -171,9 +173,25 @@ std::string FixCheckpoint::write_checkpoint() {
   const int computed = computeflag ? *computeflag : 0;
   for (int i = 0; i < modify->nfix; ++i)
     if (std::strcmp(modify->fix[i]->style, "contacthistory") == 0) modify->fix[i]->setup_pre_exchange();
+  // In a periodic box a grain that crossed a face since the last reneighbouring lies outside the box until the
+  // next one wraps it; read_restart cannot place such a grain ("Did not assign all atoms correctly"). The file
+  // gets the wrapped positions and image flags (Domain::remap, as the write_restart command applies pbc first);
+  // the running system gets its own back, so that its neighbour lists stay valid.
+  std::vector<double> x_kept;
+  std::vector<tagint> image_kept;
+  const int nlocal = atom->nlocal;
+  if ((domain->xperiodic || domain->yperiodic || domain->zperiodic) && nlocal > 0) {
+    x_kept.assign(&atom->x[0][0], &atom->x[0][0] + 3 * nlocal);
+    image_kept.assign(atom->image, atom->image + nlocal);
+    for (int i = 0; i < nlocal; ++i) domain->remap(atom->x[i], atom->image[i]);
+  }
   // LIGGGHTS' writer, as its `restart N` output uses it during a run (every rank takes part; rank 0 writes)
   WriteRestart(lmp).write(&tmp[0]);
   if (computeflag) *computeflag = computed;
+  if (!x_kept.empty()) {
+    std::copy(x_kept.begin(), x_kept.end(), &atom->x[0][0]);
+    std::copy(image_kept.begin(), image_kept.end(), atom->image);
+  }
   int ok = 1;
   std::string why;
   if (comm->me == 0) {

@@ -18,3 +18,5 @@ dspile_add_bad_input_test(NAME fixes_bad_input TABLE ${CMAKE_CURRENT_SOURCE_DIR}
 dspile_add_mpi_test(NAME fixes_servo_periodic_np2 TARGET fixes_servo_periodic NP 2 LABELS fixes)
 # fix checkpoint's wall-clock trigger (seconds T) on 2 ranks: the run unchanged, the files at poll steps
 dspile_add_pytest(NAME fixes_checkpoint_seconds FILE ${CMAKE_CURRENT_SOURCE_DIR}/check_checkpoint_seconds.py PROCESSORS 2 LABELS fixes)
+# fix checkpoint between two reneighbourings: the contact histories as the step left them (a resumed run follows)
+dspile_add_pytest(NAME fixes_checkpoint_history FILE ${CMAKE_CURRENT_SOURCE_DIR}/check_checkpoint_history.py PROCESSORS 2 LABELS fixes quick)
