@@ -20,7 +20,7 @@ import os
 
 import pytest
 
-from dspile_checks import LMP, MPIEXEC, need, run, thermo_lines
+from dspile_checks import HOOKE_GRAINS, LMP, MPIEXEC, need, run, thermo_lines
 
 SETUP = """units si
 atom_style sphere
@@ -29,15 +29,7 @@ boundary p p p
 newton off
 communicate single vel yes
 {box}
-fix m1 all property/global kn peratomtypepair 1 1.0e4
-fix m2 all property/global kt peratomtypepair 1 5.0e3
-fix m3 all property/global gamman peratomtypepair 1 0.0
-fix m4 all property/global gammat peratomtypepair 1 0.0
-fix m5 all property/global coefficientFriction peratomtypepair 1 0.3
-pair_style gran model hooke/stiffness tangential history
-pair_coeff * *
-timestep 1e-6
-neighbor 0.0005 bin
+{grains}neighbor 0.0005 bin
 neigh_modify every 1000 delay 0 check no
 fix nve all nve/sphere
 compute f all property/atom fx fy fz tqx tqy tqz
@@ -57,8 +49,8 @@ variable vx atom 0.03*sin(12345.6*x+789.1*y+23.4*z)
 variable vy atom 0.03*sin(3456.7*x+12345.6*y+56.7*z)
 variable vz atom 0.03*sin(567.8*x+89.1*y+12345.6*z)
 velocity all set v_vx v_vy v_vz"""
-UNINTERRUPTED = SETUP.format(box=NEW_BOX) + "fix ck all checkpoint 100 ck/state\nrun 120\n"
-RESUMED = SETUP.format(box="read_restart ck/state_100.restart") + "run 20\n"
+UNINTERRUPTED = SETUP.format(box=NEW_BOX, grains=HOOKE_GRAINS) + "fix ck all checkpoint 100 ck/state\nrun 120\n"
+RESUMED = SETUP.format(box="read_restart ck/state_100.restart", grains=HOOKE_GRAINS) + "run 20\n"
 
 
 def lmp(folder, name, text, np):

@@ -16,7 +16,7 @@ import re
 
 import pytest
 
-from dspile_checks import LMP, MPIEXEC, need, run, thermo_lines
+from dspile_checks import HOOKE_GRAINS, LMP, MPIEXEC, need, run, thermo_lines
 
 T, POLL, STEPS = 0.3, 100, 10000
 INPUT = """units si
@@ -30,15 +30,7 @@ create_box 1 box
 lattice sc 0.0025
 create_atoms 1 box
 set group all diameter 0.0026 density 2650
-fix m1 all property/global kn peratomtypepair 1 1.0e4
-fix m2 all property/global kt peratomtypepair 1 5.0e3
-fix m3 all property/global gamman peratomtypepair 1 0.0
-fix m4 all property/global gammat peratomtypepair 1 0.0
-fix m5 all property/global coefficientFriction peratomtypepair 1 0.3
-pair_style gran model hooke/stiffness tangential history
-pair_coeff * *
-timestep 1e-6
-neighbor 0.0005 bin
+{grains}neighbor 0.0005 bin
 fix nve all nve/sphere
 thermo_style custom step ke
 thermo 500
@@ -51,7 +43,7 @@ run {steps}
 def lmp_run(d, checkpoint):
     os.makedirs(d)
     path = os.path.join(d, 'in.ck')
-    open(path, 'w').write(INPUT.format(checkpoint=checkpoint, steps=STEPS))
+    open(path, 'w').write(INPUT.format(grains=HOOKE_GRAINS, checkpoint=checkpoint, steps=STEPS))
     rc, out, _ = run(MPIEXEC + ['-np', '2', need(LMP, 'DSPILE_LMP'), '-in', path, '-log', 'none'], d, 300.0)
     assert rc == 0, f'run failed (exit {rc}):\n' + out[-2000:]
     return out
@@ -100,7 +92,7 @@ def test_fresh_deletes_an_earlier_series(tmp_path, fresh):
     for f in series + others:
         open(os.path.join(ck, f), 'w').write('earlier run')
     path = os.path.join(d, 'in.ck')
-    open(path, 'w').write(INPUT.format(checkpoint=f'fix c all checkpoint 100000000 {ck}/ck fresh {fresh}', steps=10))
+    open(path, 'w').write(INPUT.format(grains=HOOKE_GRAINS, checkpoint=f'fix c all checkpoint 100000000 {ck}/ck fresh {fresh}', steps=10))
     rc, out, _ = run(MPIEXEC + ['-np', '2', need(LMP, 'DSPILE_LMP'), '-in', path, '-log', 'none'], d, 300.0)
     assert rc == 0, f'run failed (exit {rc}):\n' + out[-2000:]
     left = sorted(os.listdir(ck))

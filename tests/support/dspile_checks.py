@@ -208,6 +208,19 @@ def csv_columns(path):
     return header, [[r[k] for k in header] for r in rows]
 
 
+# The grains of the fix checkpoint tests (tests/fixes/check_checkpoint_*.py): one type, Hooke springs of fixed
+# stiffness without damping (kn 1e4, kt 5e3 N/m), friction 0.3, tangential history, dt 1 us.
+HOOKE_GRAINS = """fix m1 all property/global kn peratomtypepair 1 1.0e4
+fix m2 all property/global kt peratomtypepair 1 5.0e3
+fix m3 all property/global gamman peratomtypepair 1 0.0
+fix m4 all property/global gammat peratomtypepair 1 0.0
+fix m5 all property/global coefficientFriction peratomtypepair 1 0.3
+pair_style gran model hooke/stiffness tangential history
+pair_coeff * *
+timestep 1e-6
+"""
+
+
 # The set-up of the coupled horizontal loading tests (tests/coupling/run_hload_*.py). What they check (coupling,
 # rank count, effects, head arrangements) does not depend on the mesh or the way the specimen is made, so they keep
 # the set-up they were built with: 6 x 20 = 120 elements per sheet pile instead of in.hload's 300 (2.5 times less
