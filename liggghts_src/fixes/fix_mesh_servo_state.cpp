@@ -105,6 +105,9 @@ void FixMeshServoState::init() {
       error->all(FLERR, ("fix mesh/servo/state: the restart file has the servo wall " + s.id +
                          ", which is not defined now (define the walls as in the run that wrote it)").c_str());
     VectorContainer<double, 3> *v = global_vector(*w, "vcm"), *om = global_vector(*w, "torquecm");
+    if (!v || !om)
+      error->all(FLERR, ("fix mesh/servo/state: servo wall " + s.id +
+                         " has no velocity (mesh properties vcm, torquecm): not a LIGGGHTS 3.8 servo wall").c_str());
     double a[3] = {s.vcm[0], s.vcm[1], s.vcm[2]}, b[3] = {s.omegacm[0], s.omegacm[1], s.omegacm[2]};
     v->set(0, a);
     om->set(0, b);
