@@ -160,6 +160,16 @@ PetscErrorCode Solver::add_interface_springs(double c_stiff) {
   PetscFunctionReturn(0);
 }
 
+void Solver::form_tangent(double c_stiff, double c_mass) {
+  if (spring_refresh_ && springs_changed_ && struct_valid_ && struct_ck_ == c_stiff && struct_cm_ == c_mass) {
+    refresh_springs();  // the last element tangents with the new interface springs
+  } else {
+    std::vector<double> f;
+    internal(f, true, c_stiff, c_mass);
+  }
+  springs_changed_ = false;
+}
+
 void Solver::refresh_springs() {
   auto run = [&]() -> PetscErrorCode {
     PetscFunctionBeginUser;

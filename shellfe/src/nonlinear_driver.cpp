@@ -115,7 +115,6 @@ SolveInfo Solver::newton(const std::vector<double> &fe, const std::vector<double
       stale_step = false, force_new = true, correction_negligible = false;
       continue;  // the residual of the restored state, then a new tangent
     }
-    std::vector<double> ftmp;
     const double t0 = MPI_Wtime();
     // modified Newton (nonlinear, tangent_reuse > 0): keep the factorised tangent while it still converges well
     const bool keep = problem_.analysis.nonlinear && tangent_reuse_ > 0 && matrix_valid_ && tangent_age_ < tangent_reuse_ &&
@@ -127,11 +126,7 @@ SolveInfo Solver::newton(const std::vector<double> &fe, const std::vector<double
       ++tangent_age_;
       if (tangent_persists_) u_back = u_, R_back = R_, th_back = theta_, inc_back = inc;
     } else {
-      if (spring_refresh_ && springs_changed_ && struct_valid_ && struct_ck_ == ck && struct_cm_ == cm)
-        refresh_springs();  // the last element tangents with the new springs
-      else
-        internal(ftmp, true, ck, cm);  // tangent (linear mode: assembled once and reused)
-      springs_changed_ = false;
+      form_tangent(ck, cm);  // (linear mode: assembled once and reused)
       tangent_age_ = 0;
     }
     prev_residual = info.residual;

@@ -107,7 +107,7 @@ struct SnesCallbacks {
     PetscCall(SNESGetApplicationContext(snes, &ctx));
     Solver &s = *static_cast<Solver *>(ctx);
     Solver::SnesContext &c = *s.snes_ctx_;
-    PetscCall(detail::restore_lagged_jacobian(snes, c.lag, &c.restore_lag));
+    PetscCall(c.lagged.restore(snes));
     if (step > 0) {
       Vec x;
       PetscBool same = PETSC_FALSE;
@@ -119,10 +119,9 @@ struct SnesCallbacks {
       PetscCall(VecSet(c.x_eval, 0.0));
       c.eval_valid = same;
       // modified Newton's refresh: the kept tangent reduced the residual by less than the ratio
-      if (c.refresh && c.lag > 1 && !(c.tested < s.tangent_refresh_ * c.prev_tested))
-        PetscCall(detail::force_new_jacobian(snes, &c.restore_lag));
+      if (c.lagged.converging_slowly(c.tested, c.prev_tested, s.tangent_refresh_)) PetscCall(c.lagged.force(snes));
     } else if (!s.matrix_valid_) {
-      PetscCall(detail::force_new_jacobian(snes, &c.restore_lag));  // changed interface springs (not persisting) or a restored state
+      PetscCall(c.lagged.force(snes));  // changed interface springs (not persisting) or a restored state
     }
     PetscFunctionReturn(0);
   }
@@ -145,7 +144,7 @@ struct SnesCallbacks {
     PetscCall(SNESGetIterationNumber(snes, &it));
     PetscCall(VecWAXPY(W, -1.0, Y, X));
     PetscCall(SNESComputeFunction(snes, W, G));
-    if (c.jacobian_iter != it && c.persists && c.residual > c.tested) {
+    if (c.jacobian_iter != it && c.lagged.persists && c.residual > c.tested) {
       if (s.verbose_ && s.rank_ == 0) std::printf("shellfe:   correction with the kept Jacobian taken back\n");
       c.residual = c.tested, c.gap = c.tested_gap;  // of X, which stays
       c.eval_valid = false;
@@ -237,16 +236,11 @@ PetscErrorCode Solver::setup_snes() {
   PetscCall(SNESLineSearchSetType(ls, SNESLINESEARCHSHELL));
   PetscCall(SNESLineSearchShellSetUserFunc(ls, SnesCallbacks::line_search, this));
   // modified Newton of the shellfe options, as PETSc's lag (the PETSc options below override)
-  const bool modified = an.nonlinear && tangent_reuse_ > 0;
-  PetscCall(SNESSetLagJacobian(snes_, modified ? tangent_reuse_ + 1 : 1));
-  snes_ctx_->persists = modified && tangent_persists_ ? PETSC_TRUE : PETSC_FALSE;
-  PetscCall(PetscOptionsGetBool(NULL, "shell_", "-snes_lag_jacobian_persists", &snes_ctx_->persists, NULL));
-  PetscCall(SNESSetLagJacobianPersists(snes_, snes_ctx_->persists));
+  PetscCall(snes_ctx_->lagged.configure(snes_, an.nonlinear && tangent_reuse_ > 0, tangent_reuse_, tangent_persists_));
   PetscCall(SNESGetKSP(snes_, &ksp));
   PetscCall(KSPSetPostSolve(ksp, SnesCallbacks::post_solve, this));
   PetscCall(SNESSetFromOptions(snes_));
-  PetscCall(SNESGetLagJacobian(snes_, &snes_ctx_->lag));
-  PetscCall(PetscOptionsGetBool(NULL, "shell_", "-snes_lag_refresh", &snes_ctx_->refresh, NULL));
+  PetscCall(snes_ctx_->lagged.read_options(snes_));
   PetscFunctionReturn(0);
 }
 

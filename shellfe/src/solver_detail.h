@@ -53,31 +53,59 @@ inline SNESConvergedReason newton_verdict(bool linear_failed, double residual, b
   return SNES_CONVERGED_ITERATING;
 }
 
-// Modified Newton on a SNES with a lagged Jacobian (both PETSc drivers: snes_driver.cpp, ts_driver.cpp). Forces a
-// new Jacobian at the next SNESComputeJacobian: lag -2, which PETSc forms once and then turns into -1 (never again);
-// restore_lagged_jacobian puts the configured lag back once that has happened. Nothing to force with lag 1 (a new
-// Jacobian every iteration) or when one is forced already.
-inline PetscErrorCode force_new_jacobian(SNES snes, bool *restore_lag) {
-  PetscInt lag;
-  PetscFunctionBeginUser;
-  PetscCall(SNESGetLagJacobian(snes, &lag));
-  if (lag == 1 || lag == -2) PetscFunctionReturn(0);
-  PetscCall(SNESSetLagJacobian(snes, -2));
-  *restore_lag = true;
-  PetscFunctionReturn(0);
-}
+// Modified Newton on a SNES with a lagged Jacobian (both PETSc drivers: snes_driver.cpp, ts_driver.cpp): the
+// shellfe options mapped onto PETSc's lag, and the forced refresh. force() makes the next SNESComputeJacobian form
+// a new Jacobian: lag -2, which PETSc forms once and then turns into -1 (never again); restore() puts the
+// configured lag back once that has happened. Nothing to force with lag 1 (a new Jacobian every iteration) or when
+// one is forced already.
+struct LaggedJacobian {
+  PetscInt lag = 1;                  // -shell_snes_lag_jacobian as configured, restored after a forced new Jacobian
+  bool forced = false;               // a new Jacobian was forced (lag -2): restore `lag` once it is formed
+  PetscBool persists = PETSC_FALSE;  // the lagged Jacobian persists across solves (-shell_snes_lag_jacobian_persists)
+  PetscBool refresh = PETSC_TRUE;    // -shell_snes_lag_refresh: a new Jacobian when an iteration converges slowly
 
-inline PetscErrorCode restore_lagged_jacobian(SNES snes, PetscInt configured_lag, bool *restore_lag) {
-  PetscInt lag;
-  PetscFunctionBeginUser;
-  if (!*restore_lag) PetscFunctionReturn(0);
-  PetscCall(SNESGetLagJacobian(snes, &lag));
-  if (lag == -1) {
-    PetscCall(SNESSetLagJacobian(snes, configured_lag));
-    *restore_lag = false;
+  // Before SNESSetFromOptions: modified Newton (tangent_reuse K > 0 of a nonlinear analysis) as lag K + 1, the
+  // lag persisting if persists_default (-shell_tangent_reuse_persists); the PETSc options read later override.
+  PetscErrorCode configure(SNES snes, bool modified, int tangent_reuse, bool persists_default) {
+    PetscFunctionBeginUser;
+    PetscCall(SNESSetLagJacobian(snes, modified ? tangent_reuse + 1 : 1));
+    persists = modified && persists_default ? PETSC_TRUE : PETSC_FALSE;
+    PetscCall(PetscOptionsGetBool(NULL, "shell_", "-snes_lag_jacobian_persists", &persists, NULL));
+    PetscCall(SNESSetLagJacobianPersists(snes, persists));
+    PetscFunctionReturn(0);
   }
-  PetscFunctionReturn(0);
-}
+  // After SNESSetFromOptions: the lag in force and -shell_snes_lag_refresh.
+  PetscErrorCode read_options(SNES snes) {
+    PetscFunctionBeginUser;
+    PetscCall(SNESGetLagJacobian(snes, &lag));
+    PetscCall(PetscOptionsGetBool(NULL, "shell_", "-snes_lag_refresh", &refresh, NULL));
+    PetscFunctionReturn(0);
+  }
+  PetscErrorCode force(SNES snes) {
+    PetscInt now;
+    PetscFunctionBeginUser;
+    PetscCall(SNESGetLagJacobian(snes, &now));
+    if (now == 1 || now == -2) PetscFunctionReturn(0);
+    PetscCall(SNESSetLagJacobian(snes, -2));
+    forced = true;
+    PetscFunctionReturn(0);
+  }
+  PetscErrorCode restore(SNES snes) {
+    PetscInt now;
+    PetscFunctionBeginUser;
+    if (!forced) PetscFunctionReturn(0);
+    PetscCall(SNESGetLagJacobian(snes, &now));
+    if (now == -1) {
+      PetscCall(SNESSetLagJacobian(snes, lag));
+      forced = false;
+    }
+    PetscFunctionReturn(0);
+  }
+  // modified Newton's refresh: the kept Jacobian reduced the residual by less than `ratio` in the last iteration
+  bool converging_slowly(double tested, double prev_tested, double ratio) const {
+    return refresh && lag > 1 && !(tested < ratio * prev_tested);
+  }
+};
 
 }  // namespace detail
 
@@ -109,10 +137,7 @@ struct Solver::TsContext {
   std::vector<Vec3> u_back, th_back;  // the configuration before a correction with a kept Jacobian
   std::vector<Mat3> R_back;
   std::vector<double> inc_back;
-  PetscInt lag = 1;              // -shell_snes_lag_jacobian as configured, restored after a forced new Jacobian
-  bool restore_lag = false;      // a new Jacobian was forced (lag -2): restore `lag` once it is formed
-  PetscBool persists = PETSC_FALSE;  // the Jacobian is kept across steps (-shell_snes_lag_jacobian_persists)
-  PetscBool refresh = PETSC_TRUE;    // -shell_snes_lag_refresh: a new Jacobian when an iteration converges slowly
+  detail::LaggedJacobian lagged;  // the SNES's lag (persisting: across steps)
 };
 
 // What the SNES driver's callbacks (snes_driver.cpp) share during one static solve.
@@ -131,10 +156,7 @@ struct Solver::SnesContext {
   bool eval_valid = false;               // fint above is of the current unknown relative to the current base
   std::string linear_failure, ksp_reason;
   std::string element_failure;  // an element's error in a callback (snes_driver.cpp), for solve_static's exception
-  PetscInt lag = 1;           // -shell_snes_lag_jacobian as configured, restored after a forced new Jacobian
-  bool restore_lag = false;   // a new Jacobian was forced (lag -2): restore `lag` once it is formed
-  PetscBool persists = PETSC_FALSE;  // the lagged Jacobian persists across solves (-snes_lag_jacobian_persists)
-  PetscBool refresh = PETSC_TRUE;  // -shell_snes_lag_refresh: a new Jacobian when an iteration converges slowly
+  detail::LaggedJacobian lagged;  // the SNES's lag (persisting: across solves)
 };
 
 }  // namespace shellfe

@@ -114,22 +114,17 @@ struct TsCallbacks {
   static PetscErrorCode jacobian(TS ts, PetscReal, Vec, Vec, Vec, PetscReal, PetscReal shift_a, Mat, Mat, void *ctx) {
     Solver &s = *static_cast<Solver *>(ctx);
     Solver::TsContext &c = *s.ts_ctx_;
-    std::vector<double> f;
     SNES snes;
     PetscFunctionBeginUser;
     PetscCall(TSGetSNES(ts, &snes));
     PetscCall(SNESGetIterationNumber(snes, &c.jacobian_iter));
     c.jacobian_shift = shift_a;
     try {
-      if (s.spring_refresh_ && s.springs_changed_ && s.struct_valid_ && s.struct_ck_ == 1 && s.struct_cm_ == shift_a)
-        s.refresh_springs();  // the last element tangents with the new interface springs (nonlinear_driver.cpp)
-      else
-        s.internal(f, true, 1, shift_a);  // linear analyses: assembled once per shift, then reused (assembly.cpp)
+      s.form_tangent(1, shift_a);  // linear analyses: assembled once per shift, then reused (assembly.cpp)
     } catch (const std::exception &e) {  // (as in residual)
-      s.ts_ctx_->refused = std::string("shellfe tangent: ") + e.what();
-      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "%s", s.ts_ctx_->refused.c_str());
+      c.refused = std::string("shellfe tangent: ") + e.what();
+      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "%s", c.refused.c_str());
     }
-    s.springs_changed_ = false;
     PetscFunctionReturn(0);
   }
 
@@ -155,7 +150,7 @@ struct TsCallbacks {
     PetscCall(VecGetArrayRead(s.x_all_, &ya));
     for (int d = 0; d < s.ndof_; ++d) dx[d] = -ya[d];  // SNES's step is X - Y: the correction is -Y
     PetscCall(VecRestoreArrayRead(s.x_all_, &ya));
-    const bool kept_jacobian = c.jacobian_iter != it && c.persists;
+    const bool kept_jacobian = c.jacobian_iter != it && c.lagged.persists;
     if (kept_jacobian) c.u_back = s.u_, c.R_back = s.R_, c.th_back = s.theta_, c.inc_back = c.inc;
     s.update(dx);
     for (int d = 0; d < s.ndof_; ++d) c.inc[d] += dx[d];
@@ -212,10 +207,10 @@ struct TsCallbacks {
                                      s.problem_.analysis.tol, c.gap, 1e-12 * s.model_scale(), it, maxit);
     if (*reason != SNES_CONVERGED_ITERATING) PetscFunctionReturn(0);
     // modified Newton: the Jacobian of the next iteration (SNESComputeJacobian comes after this test)
-    PetscCall(detail::restore_lagged_jacobian(snes, c.lag, &c.restore_lag));
+    PetscCall(c.lagged.restore(snes));
     const bool stale_operator = !s.matrix_valid_ || s.matrix_ck_ != 1 || s.matrix_cm_ != c.jacobian_shift;
-    const bool slow = it > 0 && c.refresh && c.lag > 1 && !(c.tested < s.tangent_refresh_ * c.prev_tested);
-    if ((it == 0 && stale_operator) || slow || taken_back) PetscCall(detail::force_new_jacobian(snes, &c.restore_lag));
+    const bool slow = it > 0 && c.lagged.converging_slowly(c.tested, c.prev_tested, s.tangent_refresh_);
+    if ((it == 0 && stale_operator) || slow || taken_back) PetscCall(c.lagged.force(snes));
     PetscFunctionReturn(0);
   }
 
@@ -262,14 +257,9 @@ PetscErrorCode Solver::setup_ts() {
   PetscCall(SNESGetKSP(snes, &ksp));
   PetscCall(KSPSetPostSolve(ksp, TsCallbacks::post_solve, this));
   // modified Newton of the shellfe options, as PETSc's lag (the PETSc options read below override)
-  const bool modified = an.nonlinear && tangent_reuse_ > 0;
-  PetscCall(SNESSetLagJacobian(snes, modified ? tangent_reuse_ + 1 : 1));
-  ts_ctx_->persists = modified && tangent_persists_ ? PETSC_TRUE : PETSC_FALSE;
-  PetscCall(PetscOptionsGetBool(NULL, "shell_", "-snes_lag_jacobian_persists", &ts_ctx_->persists, NULL));
-  PetscCall(SNESSetLagJacobianPersists(snes, ts_ctx_->persists));
+  PetscCall(ts_ctx_->lagged.configure(snes, an.nonlinear && tangent_reuse_ > 0, tangent_reuse_, tangent_persists_));
   PetscCall(TSSetFromOptions(ts_));  // also the SNES's and the KSP's options (same prefix)
-  PetscCall(SNESGetLagJacobian(snes, &ts_ctx_->lag));
-  PetscCall(PetscOptionsGetBool(NULL, "shell_", "-snes_lag_refresh", &ts_ctx_->refresh, NULL));
+  PetscCall(ts_ctx_->lagged.read_options(snes));
   PetscCall(TSGetType(ts_, &type));
   if (std::string(type) != TSALPHA2)
     throw Error(std::string("-shell_ts_type ") + type + ": the TS dynamic driver (-shell_dynamic ts) is " + TSALPHA2 +

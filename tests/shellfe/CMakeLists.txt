@@ -22,10 +22,7 @@ shellfe_add_gtest(NAME shellfe_element SOURCES test_element.cpp LABELS quick)
 shellfe_add_gtest(NAME shellfe_nonlinear SOURCES test_nonlinear.cpp LABELS quick)
 shellfe_add_gtest(NAME shellfe_dynamic SOURCES test_dynamic.cpp LABELS quick)
 # the same tests on 2 ranks: the drivers' decisions and their refusals must be collective
-add_test(NAME shellfe_dynamic_np2 COMMAND ${DSPILE_MPIEXEC} -np 2 $<TARGET_FILE:shellfe_dynamic>
-         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(shellfe_dynamic_np2 PROPERTIES ENVIRONMENT "${DSPILE_TEST_ENV}")
-dspile_test_shape(shellfe_dynamic_np2 PROCESSORS 2 LABELS unit shellfe quick)
+dspile_add_mpi_test(NAME shellfe_dynamic_np2 TARGET shellfe_dynamic NP 2 LABELS shellfe quick)
 foreach(np 1 2 4)
   shellfe_add_gtest(NAME shellfe_parallel_np${np} SOURCES test_parallel.cpp NP ${np} LABELS quick)
 endforeach()

@@ -142,6 +142,10 @@ class Solver {
   // Modified Newton's cheaper tangent refresh: the operator without the interface springs, kept from the last
   // element tangents (A_struct_), plus the current springs; then a new factorisation, without new element tangents.
   void refresh_springs();
+  // The operator c_stiff K + c_mass M for a new Newton tangent: the spring refresh above when only the interface
+  // springs changed since the last full one of the same coefficients, else assembled (internal()): the hand-written
+  // Newton and the TS driver.
+  void form_tangent(double c_stiff, double c_mass);
   // The current state of element e's four nodes: displacements and rotations (nonlinear), or the 24 global dofs
   // u, theta per node (linear)
   void element_state(int e, std::array<Vec3, 4> &u, std::array<Mat3, 4> &R) const;
