@@ -8,6 +8,7 @@
 #include "fix_checkpoint.h"
 #include "fix_damping_local.h"
 #include "fix_mesh_servo_state.h"
+#include "fix_multisphere_damping_local.h"
 #include "fix_servo_periodic.h"
 
 namespace {
@@ -29,6 +30,7 @@ void register_fix_and_compute_styles(LAMMPS_NS::LAMMPS *lmp) {
   fixes["checkpoint"] = &make_fix<LAMMPS_NS::FixCheckpoint>;
   fixes["damping/local"] = &make_fix<LAMMPS_NS::FixDampingLocal>;
   fixes["mesh/servo/state"] = &make_fix<LAMMPS_NS::FixMeshServoState>;
+  fixes["multisphere/damping/local"] = &make_fix<LAMMPS_NS::FixMultisphereDampingLocal>;
   fixes["servo/periodic"] = &make_fix<LAMMPS_NS::FixServoPeriodic>;
   computes["measure/sphere"] = &make_compute<LAMMPS_NS::ComputeMeasureSphere>;
 }

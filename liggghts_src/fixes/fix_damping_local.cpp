@@ -13,7 +13,8 @@
    force of time t is damped with the velocity of t-dt/2.
    A post_force hook would depend on the order of the fix commands (wall/gran, gravity ... defined after this
    fix would add their forces after the damping); pre_final_integrate runs after every post_force of every fix,
-   so it does not. Fixes that themselves work in pre_final_integrate (e.g. multisphere) are checked in init().
+   so it does not. Fixes that themselves work in pre_final_integrate are checked in init(), and so are clumps
+   (fix multisphere), which fix multisphere/damping/local damps.
 ------------------------------------------------------------------------- */
 
 #include "fix_damping_local.h"
@@ -26,6 +27,7 @@
 #include "atom.h"
 #include "domain.h"
 #include "error.h"
+#include "group.h"
 #include "modify.h"
 #include "update.h"
 
@@ -103,6 +105,20 @@ int FixDampingLocal::setmask() {
 }
 
 void FixDampingLocal::init() {
+  // The spheres of a clump are not free particles: their forces are not the clump's out-of-balance force (fix
+  // multisphere adds gravity to the body), so damping them gives a clump that never settles (a clump resting on a
+  // plane wanders 2-3 % about its weight). PFC damps the clump; so does fix multisphere/damping/local.
+  for (int i = 0; i < modify->nfix; i++) {
+    Fix *other = modify->fix[i];
+    if (std::strncmp(other->style, "multisphere", std::strlen("multisphere")) != 0) continue;
+    if (igroup == 0 || other->igroup == 0 || other->igroup == igroup) {
+      std::string msg = std::string("Fix damping/local: the atoms of group ") + group->names[igroup] +
+                        " include the clumps of fix " + other->id + " (" + other->style +
+                        "), whose spheres' forces are not the clumps' out-of-balance forces; damp the clumps "
+                        "with fix multisphere/damping/local instead (doc/fix_multisphere_damping_local.md)";
+      error->all(FLERR, msg.c_str());
+    }
+  }
   // Other fixes that change forces in pre_final_integrate and come after this one would not be damped.
   int me = -1;
   for (int i = 0; i < modify->nfix; i++)

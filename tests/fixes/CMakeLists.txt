@@ -1,10 +1,13 @@
-# Tests of dspile's fixes and computes: damping/local, servo/periodic, measure/sphere.
+# Tests of dspile's fixes and computes: damping/local, multisphere/damping/local, servo/periodic, measure/sphere.
 add_library(dspile_test_fixes STATIC test_fix_support.cpp)
 target_link_libraries(dspile_test_fixes PUBLIC dspile_test_support)
 target_include_directories(dspile_test_fixes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(dspile_test_fixes PRIVATE -Wno-deprecated-declarations -Wno-register)
 
 dspile_add_gtest(NAME fixes_damping_local SOURCES test_damping_local.cpp LIBS dspile_test_fixes LABELS fixes quick)
+dspile_add_gtest(NAME fixes_multisphere_damping_local SOURCES test_multisphere_damping_local.cpp LIBS dspile_test_fixes LABELS fixes quick)
+# a clump across the processor boundary (its body on one rank, a sphere on the other)
+dspile_add_mpi_test(NAME fixes_multisphere_damping_local_np2 TARGET fixes_multisphere_damping_local NP 2 LABELS fixes quick)
 dspile_add_gtest(NAME fixes_measure_sphere SOURCES test_measure_sphere.cpp LIBS dspile_test_fixes LABELS fixes quick)
 # the same executable on 2 ranks (domain decomposition, ghost atoms, reverse communication)
 dspile_add_mpi_test(NAME fixes_measure_sphere_np2 TARGET fixes_measure_sphere NP 2 LABELS fixes quick)
