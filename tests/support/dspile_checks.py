@@ -149,6 +149,18 @@ def run_lmp(script, out, ranks=1, **variables):
     return r.stdout
 
 
+def walls_confinement_deviation(rows, p_conf_kpa):
+    """largest relative deviation of in.triaxial_walls' lateral walls from the confinement, after the first tenth
+    of the shearing (the servo walls take a few rows to follow the top wall)"""
+    return max(abs(r[k] / p_conf_kpa - 1.0) for r in rows[len(rows) // 10:] for k in ('wall_xx_kPa', 'wall_yy_kPa'))
+
+
+def dense_strength_and_contraction(rows):
+    """(peak stress ratio, the row an eighth into the shearing) of a triaxial.csv: a dense frictional packing peaks
+    above 2 and contracts before it dilates"""
+    return max(r['stress_ratio'] for r in rows), rows[len(rows) // 8]
+
+
 # The start of the small coupled test inputs (run_coupled_cases, run_restart_cases in tests/coupling): SI units,
 # granular atoms, fixed boundaries, and the domain cut along x only between the DEM ranks.
 SMALL_INPUT_HEAD = """units si

@@ -13,7 +13,8 @@ import re
 
 import pytest
 
-from dspile_checks import LMP, need, read_csv, run_lmp
+from dspile_checks import (LMP, dense_strength_and_contraction, need, read_csv, run_lmp,
+                          walls_confinement_deviation)
 
 N = 400
 EPS_END = 0.04
@@ -53,13 +54,12 @@ def test_whole_specimen_stress_equals_the_walls_while_sheared(run):
 
 def test_lateral_walls_hold_the_confinement(run):
     _, rows = run
-    dev = max(abs(r[k] / P_CONF_KPA - 1.0) for r in rows[len(rows) // 10:] for k in ('wall_xx_kPa', 'wall_yy_kPa'))
+    dev = walls_confinement_deviation(rows, P_CONF_KPA)
     assert dev < 0.05, f'lateral wall stress off 50 kPa by {100 * dev:.1f} %'
 
 
 def test_dense_sand_strength_and_contraction(run):
     _, rows = run
-    peak = max(r['stress_ratio'] for r in rows)
-    first = rows[len(rows) // 8]
+    peak, first = dense_strength_and_contraction(rows)
     assert peak > 2.0 and first['eps_v_pct'] > 0.0, \
         f'peak stress ratio {peak:.3f} (need > 2), eps_v {first["eps_v_pct"]:.3f} % at {first["eps_a_pct"]:.2f} % (need contraction)'

@@ -18,7 +18,8 @@ import subprocess
 
 import pytest
 
-from dspile_checks import INPUTS, LMP, MPIEXEC, need, read_csv, run_lmp
+from dspile_checks import (INPUTS, LMP, MPIEXEC, dense_strength_and_contraction, need, read_csv, run_lmp,
+                          walls_confinement_deviation)
 
 ASPECTS = ('1.3', '1.5')
 CLASSES = (0, 8, 16)  # the smallest, a middle and the largest size class
@@ -83,6 +84,9 @@ def run(request, tmp_path_factory):
     out = str(tmp_path_factory.mktemp(f'clumps_np{request.param}'))
     text = run_lmp('in.triaxial_walls', out, ranks=request.param, shape='clump', clump_aspect='1.5', N=N,
                    eps_end=EPS_END, n_out=40, n_vtk=1)
+    grid = re.search(r'(\d+) by (\d+) by (\d+) MPI processor grid', text)
+    assert grid and math.prod(int(g) for g in grid.groups()) == request.param, \
+        f'not run on {request.param} ranks ({grid.group(0) if grid else "no processor grid line"})'
     return text, read_csv(out + '/triaxial.csv')
 
 
@@ -94,7 +98,7 @@ def numbers_of(text, marker):
 
 def test_solid_volume_counts_each_lens_once(run):
     text, _ = run
-    from_radii, from_masses = numbers_of(text, 'solid volume from the radii')[:2]
+    from_radii, _, from_masses, _ = numbers_of(text, 'solid volume from the radii')[:4]  # each followed by "m3"
     assert abs(from_radii / from_masses - 1.0) < 5e-3, \
         f'solid volume {from_radii} m3 from the radii against {from_masses} m3 from the masses'
 
@@ -110,13 +114,12 @@ def test_fixed_walls_carry_what_the_servo_walls_push(run):
 
 def test_lateral_walls_hold_the_confinement(run):
     _, rows = run
-    dev = max(abs(r[k] / P_CONF_KPA - 1.0) for r in rows[len(rows) // 10:] for k in ('wall_xx_kPa', 'wall_yy_kPa'))
+    dev = walls_confinement_deviation(rows, P_CONF_KPA)
     assert dev < 0.05, f'lateral wall stress off 50 kPa by {100 * dev:.1f} %'
 
 
 def test_dense_clump_strength_and_contraction(run):
     _, rows = run
-    peak = max(r['stress_ratio'] for r in rows)
-    first = rows[len(rows) // 8]
+    peak, first = dense_strength_and_contraction(rows)
     assert peak > 2.0 and first['eps_v_pct'] > 0.0, \
         f'peak stress ratio {peak:.3f} (need > 2), eps_v {first["eps_v_pct"]:.3f} % at {first["eps_a_pct"]:.2f} % (need contraction)'
