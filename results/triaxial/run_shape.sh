@@ -41,6 +41,15 @@ cases=(
   "clump1.5_rfric_0 -var shape clump -var clump_aspect 1.5 -var fric_prep 0.10 -var rfric 0.0"
   # aspect 1.5 with a stiffer contact (Emod x4, the closure catalog's contact_stiffness; half the time step)
   "clump1.5_emod_1e8 -var shape clump -var clump_aspect 1.5 -var fric_prep 0.10 -var emod 1.0e8 -var dt 1.25e-6"
+  # near the measured specimen's relative density (Dr 86 % of each assembly's own range, below)
+  "clump1.5_fric_prep_0.03 -var shape clump -var clump_aspect 1.5 -var fric_prep 0.03"
+  "clump1.3_fric_prep_0.03 -var shape clump -var clump_aspect 1.3 -var fric_prep 0.03"
+  # each assembly's densest and loosest states between walls (preparation friction 0 and 0.5, the preparation
+  # only), for its own relative density
+  "range/clump_fp0.0 -var shape clump -var clump_aspect 1.5 -var fric_prep 0.0 -var eps_end 0.0001 -var n_out 1"
+  "range/clump_fp0.5 -var shape clump -var clump_aspect 1.5 -var fric_prep 0.5 -var eps_end 0.0001 -var n_out 1"
+  "range/sphere_fp0.0 -var fric_prep 0.0 -var eps_end 0.0001 -var n_out 1"
+  "range/sphere_fp0.5 -var fric_prep 0.5 -var eps_end 0.0001 -var n_out 1"
   # spheres between walls at the same preparation, the two other packings
   "sphere_seed_15485863 -var fric_prep 0.10 -var seed 15485863"
   "sphere_seed_49979687 -var fric_prep 0.10 -var seed 49979687"
