@@ -14,3 +14,8 @@ dspile_add_bad_input_test(NAME contact_rrlinear_bad_input TABLE ${CMAKE_CURRENT_
 # 1 vs 2 MPI ranks, contacts across processor boundaries (check_ranks.py).
 dspile_add_pytest(NAME contact_rrlinear_ranks FILE ${CMAKE_CURRENT_SOURCE_DIR}/check_ranks.py
   PROCESSORS 2 LABELS contact)
+
+# A run boundary keeps the pair contact histories (check_run_boundary.py, data/in.run_boundary): one run against
+# two, with the horizontal loading test's neighbour settings.
+dspile_add_pytest(NAME contact_run_boundary FILE ${CMAKE_CURRENT_SOURCE_DIR}/check_run_boundary.py
+  LABELS contact quick)
