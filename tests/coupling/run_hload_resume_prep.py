@@ -31,13 +31,15 @@ Checks:
   * term: the run stops by itself at a step S with fix checkpoint's line, and its checkpoint is complete;
   * each resumed run (killed, term, term_on2ranks) ends cleanly, and its load_displacement.csv has the uninterrupted run's rows: as many, none
     lost or repeated, at the same head displacements;
-  * its loads differ from `whole`'s by no more than a run boundary at S and the rank count together move them (the
-    sum of the two largest differences, as run_hload_resume.py's restarts across rank counts). A restart during
-    the preparation is followed by the rest of the preparation and the loading, where a small difference grows to
-    DEM's scatter. Measured by hand (2000 particles, 1 mm, the default plate mesh), resumed from growth steps
-    32000 / 36000 / 48000 and confinement step 56000, the largest load difference was 2.09 / 1.26 / 0.045 /
-    0.029 N against 1.75 / 1.53 / 0.068 / 0.23 N for the run split there and 3.9 N for 2 ranks (36.3 N at the
-    end): the first of them lies above the split run's alone.
+  * killed and term resumed are the run split at their step S (`split`), every CSV to all digits: both have the
+    state of step S (the restart file holds it exactly, with the contact histories of that step and the servo
+    walls' velocities) and one run set-up there. Until 2026-12-22 each run set-up of in.hload also lost the pair
+    contact histories (a LIGGGHTS 3.8 defect that inputs/include/hload_neighbor.in works around) except the first
+    after a read_restart, so a resumed run could only be held to a statistical bound, and failed it once in CI (SIGTERM
+    at step 49100: 5.87 N against 1.15 N for the split run plus 1.87 N for 2 ranks);
+  * term_on2ranks (another rank count from S on, so no run to match to all digits): its loads differ from
+    `whole`'s by no more than a run boundary at S and the rank count together move them (the sum of the two
+    largest differences, as run_hload_resume.py's restarts across rank counts).
 usage: python3 -m pytest run_hload_resume_prep.py --particles N --d-end D_END --ckpt-every CKPT
        [--prep-method expand|walls]   (lmp, shellfe, mpiexec from DSPILE_LMP / DSPILE_SHELLFE / DSPILE_MPIEXEC).
        The runs are module fixtures.
@@ -287,13 +289,13 @@ def resumed(size, method, stopped):
 
 @pytest.fixture(scope='module')
 def splits(size, top, method):
-    """step S -> the load rows of the run split at S (made once per step: term and term_on2ranks share one)"""
+    """step S -> (folder, load rows) of the run split at S (made once per step: term and term_on2ranks share one)"""
     made = {}
 
     def split_at(s):
         if s not in made:
-            made[s] = load_rows(prep_run(f'split_{s}', top, size, method, '-var', 'ckpt_every', '0',
-                                         '-var', 'prep_split', str(s)))
+            out = prep_run(f'split_{s}', top, size, method, '-var', 'ckpt_every', '0', '-var', 'prep_split', str(s))
+            made[s] = out, load_rows(out)
         return made[s]
     return split_at
 
@@ -307,10 +309,19 @@ def test_resumed_preparation(request, size, method, whole, ranks2, splits, case)
         f'{case}: rows lost or repeated: steps {steps}, {len(ref)} rows uninterrupted'
     assert [r[0] for r in rows] == [r[0] for r in ref], f'{case}: not the uninterrupted run\'s head displacements'
     d_resume = largest_difference(rows, ref)
-    d_split = largest_difference(splits(stopped[1]), ref)
+    split_out, split_rows = splits(stopped[1])
+    d_split = largest_difference(split_rows, ref)
     print(f'{case}, resumed from step {stopped[1]}: largest load difference from the uninterrupted run '
           f'{d_resume:.4g} N; the run split there {d_split:.4g} N, 2 ranks {ranks2:.4g} N (load at the end '
           f'{ref[-1][1]:.4g} N)')
-    assert d_resume <= d_split + ranks2, \
-        f'{case}: the resumed loads are farther from the uninterrupted ones than a run boundary and the rank ' \
-        f'count together move them: {d_resume} > {d_split} + {ranks2}'
+    if case == 'term_on2ranks':
+        # another rank count: another summation order from step S on, so no run to match to all digits
+        assert d_resume <= d_split + ranks2, \
+            f'{case}: the resumed loads are farther from the uninterrupted ones than a run boundary and the rank ' \
+            f'count together move them: {d_resume} > {d_split} + {ranks2}'
+        return
+    # On the same rank count a run resumed from step S has exactly what the run split at S has: the state of step S
+    # (the restart file, the contact histories copied, the servo walls' velocities) and one run set-up there.
+    for name in CSV_FILES:
+        a, b = (open(os.path.join(o, name)).read() for o in (split_out, stopped[0]))
+        assert a == b, f'{case}: {name} of the run resumed from step {stopped[1]} is not the run split there'
