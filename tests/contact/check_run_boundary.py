@@ -1,7 +1,8 @@
-"""A `run` boundary keeps the pair contact histories: two spheres in a sliding, rolling contact (rrlinear with its
-shear spring and rolling moment, data/in.run_boundary) stepped as one run of 2N steps and as two runs of N, with the
-horizontal loading test's neighbour settings (inputs/include/hload_neighbor.in). The force and the torque on the
-second sphere at every step must be the same to all digits: the contact is the same contact, and LIGGGHTS' run
+"""A `run` boundary keeps the contact histories: two spheres in a sliding, rolling contact (rrlinear with its
+shear spring and rolling moment, data/in.run_boundary), the second also resting on a mesh plate that its spin
+shears, stepped as one run of 2N steps and as two runs of N, with the horizontal loading test's neighbour settings
+(inputs/include/hload_neighbor.in). The force and the torque on the second sphere and the plate's shear force at
+every step must be the same to all digits: the contact is the same contact, and LIGGGHTS' run
 set-up recomputes the forces of the step it starts from without adding a history increment (shearupdate off; the
 rrlinear rolling moment follows it since 2026-12-22, before which it added a second rolling increment at every
 run's set-up).
@@ -26,10 +27,11 @@ NEIGHBOR_IN = {'product': os.path.join(SRC, 'inputs', 'include', 'hload_neighbor
 
 
 def rows(n1, n2, neigh):
-    """step -> (fx, fy, fz, tqx, tqy, tqz) on sphere 2; the set-up row of the second run (its step repeated) is
+    """step -> (fx, fy, fz, tqx, tqy, tqz) on sphere 2 and the plate's (fx, fy); the set-up row of the second run (its step repeated) is
     left out: it is printed before the second run's first step"""
     cmd = [need(LMP, 'DSPILE_LMP'), '-in', INPUT, '-log', 'none', '-var', 'inputs', os.path.join(SRC, 'inputs'),
-           '-var', 'n1', str(n1), '-var', 'n2', str(n2), '-var', 'neigh_in', NEIGHBOR_IN[neigh]]
+           '-var', 'n1', str(n1), '-var', 'n2', str(n2), '-var', 'neigh_in', NEIGHBOR_IN[neigh],
+           '-var', 'datadir', os.path.dirname(INPUT)]
     r = subprocess.run(cmd, capture_output=True, text=True)
     assert r.returncode == 0, f'{" ".join(cmd)} failed (exit {r.returncode}):\n' + (r.stdout + r.stderr)[-2000:]
     out, on = {}, False
@@ -37,7 +39,7 @@ def rows(n1, n2, neigh):
         f = line.split()
         if f[:1] == ['Step']:
             on = True
-        elif on and f and f[0].isdigit() and len(f) == 7:
+        elif on and f and f[0].isdigit() and len(f) == 9:
             out.setdefault(int(f[0]), tuple(float(x) for x in f[1:]))
         elif f[:1] == ['Loop']:
             on = False
@@ -53,10 +55,10 @@ def test_run_boundary_keeps_the_contact():
     whole = rows(STEPS, 0, 'product')
     split = rows(STEPS // 2, STEPS // 2, 'product')
     last = whole[STEPS]
-    print(f'step {STEPS}: force on sphere 2 {last[:3]} N, torque {last[3:]} N m; largest difference one run / two '
-          f'runs {largest_difference(whole, split):.3g}')
-    assert abs(last[1]) > 1e-4 and max(abs(t) for t in last[3:]) > 1e-9, \
-        f'the contact carries no shear force or torque at the end: {last}'
+    print(f'step {STEPS}: force on sphere 2 {last[:3]} N, torque {last[3:6]} N m, shear on the plate {last[6:]} N; '
+          f'largest difference one run / two runs {largest_difference(whole, split):.3g}')
+    assert abs(last[2]) > 1e-4 and max(abs(t) for t in last[3:6]) > 1e-9 and max(abs(t) for t in last[6:]) > 1e-7, \
+        f'the contacts carry no shear force, torque or wall shear at the end: {last}'
     assert split == whole, \
         f'two runs of {STEPS // 2} steps are not one run of {STEPS}: largest difference ' \
         f'{largest_difference(whole, split):.3g} (force N, torque N m)'
