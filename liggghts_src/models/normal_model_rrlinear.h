@@ -30,6 +30,8 @@ NORMAL_MODEL(RRLINEAR,rrlinear,20)
 #include "contact_models.h"
 #include "error.h"
 #include "force.h"
+#include "neighbor_lists_kept.h"
+#include "pair_gran.h"
 #include "normal_model_base.h"
 #include "rrlinear_material.h"
 
@@ -41,6 +43,7 @@ class NormalModel<RRLINEAR> : public NormalModelBase {
  public:
   NormalModel(LAMMPS *lmp, IContactHistorySetup *hsetup, class ContactModelBase *c)
       : NormalModelBase(lmp, hsetup, c),
+        of_pair_(dynamic_cast<LAMMPS_NS::PairGran *>(hsetup) != NULL),
         emod_(NULL),
         kratio_(NULL),
         friction_(NULL),
@@ -65,6 +68,9 @@ class NormalModel<RRLINEAR> : public NormalModelBase {
     registry.connect(kNormalDampingRatio, beta_n_, "model rrlinear");
     registry.connect(kShearDampingRatio, beta_s_, "model rrlinear");
     if (force->cg_active()) error->cg(FLERR, "model rrlinear");
+    // once per init, before Neighbor::init (the pair's model; a wall's model is initialised later in the same
+    // init and would undo a needed rebuild): neighbor_lists_kept.h
+    if (of_pair_) dspile::keep_pair_lists_across_runs(lmp);
   }
 
   inline double stressStrainExponent() { return 1.; }
@@ -117,6 +123,7 @@ class NormalModel<RRLINEAR> : public NormalModelBase {
   void endPass(SurfacesIntersectData &, ForceData &, ForceData &) {}
 
  protected:
+  const bool of_pair_;  // the pair style's model (not a wall's)
   double **emod_;      // PFC emod, Pa
   double **kratio_;    // PFC kratio = kn / ks
   double **friction_;  // coefficientFriction, only checked here (tangential history uses it)

@@ -1,16 +1,18 @@
-"""A `run` boundary keeps the contact histories: two spheres in a sliding, rolling contact (rrlinear with its
-shear spring and rolling moment, data/in.run_boundary), the second also resting on a mesh plate that its spin
-shears, stepped as one run of 2N steps and as two runs of N, with the horizontal loading test's neighbour settings
-(inputs/include/hload_neighbor.in). The force and the torque on the second sphere and the plate's shear force at
-every step must be the same to all digits: the contact is the same contact, and LIGGGHTS' run
-set-up recomputes the forces of the step it starts from without adding a history increment (shearupdate off; the
-rrlinear rolling moment follows it since 2026-12-22, before which it added a second rolling increment at every
-run's set-up).
+"""A `run` boundary keeps the contact histories: two spheres in a sliding contact (data/in.run_boundary),
+the second also resting on a mesh plate that its spin shears, stepped as one run of 2N steps and as two runs of N.
+The force and the torque on the second sphere and the plate's shear force at every step must be the same to all
+digits: the contact is the same contact, and LIGGGHTS' run set-up recomputes the forces of the step it starts from
+without adding a shear increment (shearupdate off). The rolling friction is 0 (no rolling moment): rrlinear's rolling
+moment, like LIGGGHTS' epsd2, adds one increment again at a run's set-up, so a run boundary does change a rolling
+contact (doc/rrlinear.md).
 
-The check can fail: with a single neigh_modify that changes `one` / `page` (as in.hload had it until 2026-12-22),
-LIGGGHTS 3.8 makes new, empty neighbour lists at every run's init (doc/checkpoints.md), and the contact's shear
-and rolling history is lost at the boundary. That variant is run too and must differ, so that the check is shown
-to see such a loss.
+  * rrlinear with the horizontal loading test's neighbour settings (inputs/include/hload_neighbor.in);
+  * rrlinear with a minimal single neigh_modify that changes `one` / `page`: LIGGGHTS 3.8 then makes new, empty
+    neighbour lists at every run's init and loses the pair histories at the boundary
+    (liggghts_src/models/neighbor_lists_kept.h), which in.hload did until 2026-12-22; the rrlinear model now keeps
+    the lists;
+  * LIGGGHTS' own hooke with shear history and that single neigh_modify must lose them: the defect is there in the
+    library, and the check sees it.
 usage: python3 -m pytest check_run_boundary.py   (environment: DSPILE_LMP, DSPILE_SOURCE_DIR)
 """
 import os
@@ -26,12 +28,15 @@ NEIGHBOR_IN = {'product': os.path.join(SRC, 'inputs', 'include', 'hload_neighbor
                'once': os.path.join(os.path.dirname(INPUT), 'neighbor_once.in')}
 
 
-def rows(n1, n2, neigh):
+LAW_IN = {law: os.path.join(os.path.dirname(INPUT), f'law_{law}.in') for law in ('rrlinear', 'hooke')}
+
+
+def rows(n1, n2, neigh, law='rrlinear'):
     """step -> (fx, fy, fz, tqx, tqy, tqz) on sphere 2 and the plate's (fx, fy); the set-up row of the second run (its step repeated) is
     left out: it is printed before the second run's first step"""
     cmd = [need(LMP, 'DSPILE_LMP'), '-in', INPUT, '-log', 'none', '-var', 'inputs', os.path.join(SRC, 'inputs'),
            '-var', 'n1', str(n1), '-var', 'n2', str(n2), '-var', 'neigh_in', NEIGHBOR_IN[neigh],
-           '-var', 'datadir', os.path.dirname(INPUT)]
+           '-var', 'datadir', os.path.dirname(INPUT), '-var', 'law_in', LAW_IN[law]]
     r = subprocess.run(cmd, capture_output=True, text=True)
     assert r.returncode == 0, f'{" ".join(cmd)} failed (exit {r.returncode}):\n' + (r.stdout + r.stderr)[-2000:]
     out, on = {}, False
@@ -64,12 +69,20 @@ def test_run_boundary_keeps_the_contact():
         f'{largest_difference(whole, split):.3g} (force N, torque N m)'
 
 
-def test_the_check_sees_a_lost_history():
+def test_rrlinear_keeps_the_lists_after_a_single_neigh_modify():
     whole = rows(STEPS, 0, 'once')
     split = rows(STEPS // 2, STEPS // 2, 'once')
+    assert split == whole, \
+        f'rrlinear after a single neigh_modify changing one/page: two runs of {STEPS // 2} steps are not one run of ' \
+        f'{STEPS}: largest difference {largest_difference(whole, split):.3g} (the lists were rebuilt empty)'
+
+
+def test_the_check_sees_a_lost_history():
+    whole = rows(STEPS, 0, 'once', 'hooke')
+    split = rows(STEPS // 2, STEPS // 2, 'once', 'hooke')
     d = largest_difference(whole, split)
-    print(f'a single neigh_modify with page sizes: one run / two runs differ by {d:.3g}')
+    print(f'LIGGGHTS hooke after a single neigh_modify with page sizes: one run / two runs differ by {d:.3g}')
     assert d > 1e-6, \
-        'with a single neigh_modify changing one/page the run boundary kept the contact history: this ' \
-        'LIGGGHTS no longer has the defect hload_neighbor.in works around (see there), so this check cannot ' \
-        'show that it would see one'
+        'LIGGGHTS\' hooke after a single neigh_modify changing one/page kept the contact history through the run ' \
+        'boundary: this LIGGGHTS no longer has the defect neighbor_lists_kept.h works around, so this check ' \
+        'cannot show that it would see one'

@@ -34,7 +34,7 @@ Checks:
   * killed and term resumed are the run split at their step S (`split`), every CSV to all digits: both have the
     state of step S (the restart file holds it exactly, with the contact histories of that step and the servo
     walls' velocities) and one run set-up there. Until 2026-12-22 each run set-up of in.hload also lost the pair
-    contact histories (a LIGGGHTS 3.8 defect that inputs/include/hload_neighbor.in works around) except the first
+    contact histories (a LIGGGHTS 3.8 defect, liggghts_src/models/neighbor_lists_kept.h) except the first
     after a read_restart, so a resumed run could only be held to a statistical bound, and failed it once in CI (SIGTERM
     at step 49100: 5.87 N against 1.15 N for the split run plus 1.87 N for 2 ranks);
   * term_on2ranks (another rank count from S on, so no run to match to all digits): its loads differ from
