@@ -22,12 +22,13 @@ Checks:
   * resume_point.py finds a complete checkpoint and cuts the CSVs there; the resumed run ends cleanly;
   * load_displacement.csv of the resumed run has exactly the steps of `whole` (no row lost or repeated) and its
     rows up to the checkpoint are `whole`'s, to all digits;
-  * after S the load differs from `whole`'s by no more than `split`'s does (largest difference over the rows):
-    resuming perturbs the run no more than a run boundary in the same process does;
+  * after S the resumed loads lie no farther from the run split at S (`split`) than the rank count moves the run
+    (`ranks2`): both runs have the state of S and one run set-up there (test_resumed_is_the_run_split_there says
+    what the criterion was before 2026-12-22, and why);
   * resumed on 2 ranks: ends cleanly with the same rows, and after S its load is no farther from `whole` than the
     run boundary and the rank count together move it (the sum of the two largest differences); resumed on 1 rank
     from the 2-rank run's checkpoint: the same, against `ranks2`;
-  * resumed under MPMD: the same steps, rows up to S identical, after S within the run boundary's difference; its
+  * resumed under MPMD: the same steps, rows up to S identical, after S as the spawned resume against `split`; its
     particle snapshots (text dumps there) become .vtp files with the dumps' positions and radii;
   * a new run under MPMD (shellfe -partner receives plates.in from fix shell/couple after the preparation) has every
     row of the uninterrupted spawned run, to all digits;
@@ -167,26 +168,42 @@ def after(whole, step):
 
 
 @pytest.fixture(scope='module')
-def d_boundary(size, top, whole, killed, step, after):
-    """the largest load difference after S of the run split at S (a run boundary) from `whole`"""
+def split_run(size, top, killed, step):
+    """the run split at S (load_split, no checkpoints): its folder"""
     n, d_end, _ = size
     ls0 = int(float(next(l.split()[3] for l in open(os.path.join(killed[0], 'checkpoint', 'loading.vars'))
                          if l.startswith('variable ls0 '))))
     split, rc, text = run_hload('split', top, n, d_end, '-var', 'ckpt_every', '0', '-var', 'load_split',
                                 str(step - ls0), guard=GUARD)
     assert rc == 0, f'the run split at the checkpoint step did not end cleanly (exit {rc}):\n' + text[-2000:]
-    lsp, lw = hload_loads(split), whole[1]
-    return largest_load_difference(lsp, lw, after)
+    return split
 
 
-def test_resumed_no_farther_than_a_run_boundary(whole, resumed, step, after, d_boundary):
-    lw = whole[1]
+@pytest.fixture(scope='module')
+def d_boundary(whole, after, split_run):
+    """the largest load difference after S of the run split at S (a run boundary) from `whole`"""
+    return largest_load_difference(hload_loads(split_run), whole[1], after)
+
+
+def test_resumed_is_the_run_split_there(whole, resumed, step, after, d_boundary, split_run, ranks2):
+    """Resumed from S the run has what the run split at S has: the state of step S (the restart file, the contact
+    histories of that step, the servo walls' velocities, fix shell/couple's and the partner's state) and one run
+    set-up there. What is left between the two starts at round-off (measured: 4e-9 N 500 steps after S, 0.005 N at
+    the end, where the split run is 1.96 N from the uninterrupted one), so after S the resumed loads must lie no
+    farther from the split run's than the rank count moves the run (`ranks2`, another summation order from the
+    start). Until 2026-12-22 each run set-up of in.hload lost the pair contact histories except the first after
+    read_restart (liggghts_src/models/neighbor_lists_kept.h) and a plate made again from a checkpoint had other
+    contact edges (include/hload_plate_walls.in): the split and the resumed runs were then different runs, and the
+    resumed one was only required to be no farther from the uninterrupted run than the split one."""
+    lw, d_ranks = whole[1], ranks2[2]
     d_resume = largest_load_difference(resumed, lw, after)
-    print(f'largest load difference after step {step}: resumed - uninterrupted {d_resume:.4g} N; '
-          f'split at {step} - uninterrupted {d_boundary:.4g} N (load at the end {lw[max(lw)]:.4g} N)')
-    assert d_resume <= d_boundary, \
-        f'after the checkpoint the resumed load is farther from the uninterrupted one than a run boundary moves it: ' \
-        f'{d_resume} > {d_boundary}'
+    d_to_split = largest_load_difference(resumed, hload_loads(split_run), after)
+    print(f'largest load difference after step {step}: resumed - split there {d_to_split:.4g} N; resumed - '
+          f'uninterrupted {d_resume:.4g} N; split - uninterrupted {d_boundary:.4g} N; 2 ranks - 1 rank '
+          f'{d_ranks:.4g} N (load at the end {lw[max(lw)]:.4g} N)')
+    assert d_to_split <= d_ranks, \
+        f'after the checkpoint the resumed loads are farther from the run split at S than the rank count moves ' \
+        f'the run: {d_to_split} > {d_ranks}'
 
 
 @pytest.fixture(scope='module')
@@ -267,18 +284,19 @@ def on_mpmd(size, killed, step):
     return hload_loads(out)
 
 
-def test_resumed_under_mpmd(whole, killed, step, after, d_boundary, resumed, on_mpmd):
-    # the same steps, the rows up to S the uninterrupted run's, and after S no farther from it than a run boundary
-    # moves it (the same bound as the spawned resume; the launch changes no computation)
-    lw = whole[1]
-    d_mpmd = largest_load_difference(on_mpmd, lw, after)
+def test_resumed_under_mpmd(whole, killed, step, after, resumed, on_mpmd, split_run, ranks2):
+    # the same steps, the rows up to S the uninterrupted run's, and after S no farther from the run split at S than
+    # the rank count moves the run (the same bound as the spawned resume; the launch changes no computation)
+    lw, d_ranks = whole[1], ranks2[2]
+    d_mpmd = largest_load_difference(on_mpmd, hload_loads(split_run), after)
     same_as_spawned = all(on_mpmd.get(s) == resumed.get(s) for s in lw)
-    print(f'after step {step}: resumed under MPMD - uninterrupted {d_mpmd:.4g} N (run boundary {d_boundary:.4g} N); '
+    print(f'after step {step}: resumed under MPMD - split there {d_mpmd:.4g} N (2 ranks - 1 rank {d_ranks:.4g} N); '
           f'identical to the spawned resume: {same_as_spawned}')
     differ = [s for s in lw if s <= step and on_mpmd.get(s) != lw[s]]
-    assert hload_steps(killed[2]) == hload_steps(whole[0]) and not differ and d_mpmd <= d_boundary, \
+    assert same_as_spawned, 'resumed under MPMD: the loads are not those of the same checkpoint resumed spawned'
+    assert hload_steps(killed[2]) == hload_steps(whole[0]) and not differ and d_mpmd <= d_ranks, \
         f'resumed under MPMD: steps {hload_steps(killed[2])}, rows up to S differing at {differ}, ' \
-        f'load after S {d_mpmd} N from the uninterrupted run against the run boundary {d_boundary} N'
+        f'load after S {d_mpmd} N from the run split at S against the rank count\'s {d_ranks} N'
 
 
 def test_mpmd_snapshots_become_vtp(killed, on_mpmd):
