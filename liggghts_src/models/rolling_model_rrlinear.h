@@ -71,17 +71,23 @@ class RollingModel<ROLLING_RRLINEAR> : public RollingModelBase {
       for (int k = 0; k < 3; k++) M[k] *= s;
     }
 
-    // Relative rotation increment; a wall does not rotate.
-    const double *const wi = sidata.omega_i;
-    double dtheta[3];
-    const double dt = update->dt;
-    for (int k = 0; k < 3; k++) dtheta[k] = (sidata.is_wall ? wi[k] : wi[k] - sidata.omega_j[k]) * dt;
-    const double twist = dtheta[0] * n[0] + dtheta[1] * n[1] + dtheta[2] * n[2];
-    for (int k = 0; k < 3; k++) dtheta[k] -= twist * n[k];  // bending only
-
+    // Relative rotation increment; a wall does not rotate. Only a step adds it: a run's set-up (LIGGGHTS'
+    // shearupdate off) recomputes the forces of a step already taken, whose increment the history holds, as
+    // LIGGGHTS' tangential history model does. Added there too, every run's first half kick got a second
+    // increment, with the full-step spin (a run boundary or a resumed checkpoint moved the run on: measured,
+    // doc/checkpoints.md).
+    const bool update_history = sidata.computeflag && sidata.shearupdate;
     const double Rbar = sidata.is_wall ? sidata.radi : sidata.radi * sidata.radj / (sidata.radi + sidata.radj);
-    const double kr = sidata.kt * Rbar * Rbar;
-    for (int k = 0; k < 3; k++) M[k] -= kr * dtheta[k];
+    if (update_history) {
+      const double *const wi = sidata.omega_i;
+      double dtheta[3];
+      const double dt = update->dt;
+      for (int k = 0; k < 3; k++) dtheta[k] = (sidata.is_wall ? wi[k] : wi[k] - sidata.omega_j[k]) * dt;
+      const double twist = dtheta[0] * n[0] + dtheta[1] * n[1] + dtheta[2] * n[2];
+      for (int k = 0; k < 3; k++) dtheta[k] -= twist * n[k];  // bending only
+      const double kr = sidata.kt * Rbar * Rbar;
+      for (int k = 0; k < 3; k++) M[k] -= kr * dtheta[k];
+    }
 
     // Plastic limit (Ai et al. 2011 type A): |M| <= rr_fric Rbar Fn, direction kept.
     const double M_max = rr_fric_[sidata.itype][sidata.jtype] * Rbar * std::fabs(sidata.Fn);
@@ -91,7 +97,7 @@ class RollingModel<ROLLING_RRLINEAR> : public RollingModelBase {
       for (int k = 0; k < 3; k++) M[k] *= s;
     }
 
-    if (sidata.computeflag && sidata.shearupdate)
+    if (update_history)
       for (int k = 0; k < 3; k++) hist[k] = M[k];
 
     const double scale = sidata.is_wall ? sidata.area_ratio : 1.0;

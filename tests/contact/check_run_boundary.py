@@ -1,10 +1,10 @@
-"""A `run` boundary keeps the contact histories: two spheres in a sliding contact (data/in.run_boundary),
+"""A `run` boundary keeps the contact histories: two spheres in a sliding, rolling contact (data/in.run_boundary),
 the second also resting on a mesh plate that its spin shears, stepped as one run of 2N steps and as two runs of N.
 The force and the torque on the second sphere and the plate's shear force at every step must be the same to all
 digits: the contact is the same contact, and LIGGGHTS' run set-up recomputes the forces of the step it starts from
-without adding a shear increment (shearupdate off). The rolling friction is 0 (no rolling moment): rrlinear's rolling
-moment, like LIGGGHTS' epsd2, adds one increment again at a run's set-up, so a run boundary does change a rolling
-contact (doc/rrlinear.md).
+without adding a shear increment (shearupdate off). The radii differ, so the pair's rolling spring loads, and
+so does the plate contact's: rrlinear's rolling moment adds no increment at a set-up since 2026-12-22 (before, as
+LIGGGHTS' epsd2 still does, it added one, which this check sees: 2.1e-5).
 
   * rrlinear with the horizontal loading test's neighbour settings (inputs/include/hload_neighbor.in);
   * rrlinear with a minimal single neigh_modify that changes `one` / `page`: LIGGGHTS 3.8 then makes new, empty

@@ -15,6 +15,9 @@
 #include "lammps.h"
 #include "lammps_session.h"
 #include "fix_mesh_surface.h"
+#include "integrate.h"
+#include "timer.h"
+#include "update.h"
 #include "modify.h"
 #include "tri_mesh.h"
 
@@ -422,6 +425,37 @@ struct Trajectory {
   std::vector<double> x, omega, torque;
 };
 
+// What LIGGGHTS' `run N` does, with the set-up's torques replaced by those the last step ended with. A run's
+// set-up recomputes the forces of the step it starts from: LIGGGHTS' epsd2 adds its rolling increment once more
+// there, rrlinear does not (tests/contact/check_run_boundary.py). So that the blocks of runs compare the laws and
+// not the set-ups, both get the step's own torques (zero at the very start: no spring is loaded yet).
+void runWithNeutralSetup(LammpsSession &s, int nsteps) {
+  LAMMPS_NS::LAMMPS *lmp = s.lmp();
+  LAMMPS_NS::Update *u = lmp->update;
+  LAMMPS_NS::Atom *a = lmp->atom;
+  std::vector<double> kept(3 * a->nlocal, 0.0);
+  const bool first = u->ntimestep == 0;
+  if (!first)
+    for (int i = 0; i < a->nlocal; i++)
+      for (int k = 0; k < 3; k++) kept[3 * i + k] = a->torque[i][k];
+  u->whichflag = 1;
+  u->nsteps = nsteps;
+  u->beginstep = u->firststep = u->ntimestep;
+  u->endstep = u->laststep = u->firststep + nsteps;
+  lmp->init();
+  u->integrate->setup();
+  for (int i = 0; i < a->nlocal; i++)
+    for (int k = 0; k < 3; k++) a->torque[i][k] = kept[3 * i + k];
+  lmp->timer->init();
+  lmp->timer->barrier_start(TIME_LOOP);
+  u->integrate->run(nsteps);
+  lmp->timer->barrier_stop(TIME_LOOP);
+  u->integrate->cleanup();
+  u->whichflag = 0;
+  u->firststep = u->laststep = 0;
+  u->beginstep = u->endstep = 0;
+}
+
 Trajectory runPressedRollingPairs(const std::string &pair_style, const std::string &extra_material) {
   const double r = 1.0e-3, emod = 1.0e8, kn = kPi * r * emod / 2.0;
   const double d1 = 2 * r - 0.5 * 5.0 / kn;  // half the static overlap under 5 N
@@ -445,7 +479,7 @@ Trajectory runPressedRollingPairs(const std::string &pair_style, const std::stri
   setOmega(s, 4, -1500 - 2 / s3, 1500 - 2 / s3, -2 / s3);
   Trajectory t;
   for (int block = 0; block < 30; block++) {
-    s.command("run 100");
+    runWithNeutralSetup(s, 100);
     for (int tag = 1; tag <= 4; tag++) {
       double v[3];
       s.position(tag, v);
