@@ -7,8 +7,10 @@ Runs (N particles Toyoura x36, head travel D_END, plates shell, head guided, a c
   term      as `whole`; at a random moment after its first checkpoint inside the loading, SIGTERM to mpirun alone,
             as a batch system or `kill` does to a job's launcher (mpirun passes it on to lmp and the partner after
             its odls_base_sigkill_timeout, then kills what is left); then resumed in its folder;
-  split     as `whole` without checkpoints, its loading as two runs split at the stop step: the scale of a run
-            boundary (run_hload_resume.py says why it is the reference);
+  split     as `whole` without checkpoints, its loading as two runs split at the stop step: what a resumed run
+            must be (run_hload_resume.py says why it is the reference);
+  whole2    as `whole` on 2 DEM ranks: the reference of `usr1` (a preparation on 2 ranks may take another number of
+            confinement runs, so its loading starts at another step) and the scale of DEM's scatter;
   usr1      2 DEM ranks; SIGUSR1 to mpirun (which forwards it at once; SLURM's --signal and PBS send it before the
             time limit), so the two ranks see it at different moments and must agree on one stop step; then resumed
             on 2 ranks.
@@ -18,8 +20,12 @@ Checks, for `term` and `usr1`:
     status is not 0;
   * nothing written is lost: load_displacement.csv ends with a whole row and has every output row up to S;
   * term: its rows are `whole`'s to all digits (the signal handling does not touch the run);
-  * the resumed run ends cleanly with exactly the uninterrupted run's steps, none lost or repeated;
-  * term, resumed: rows up to S are `whole`'s; after S the load is no farther from `whole` than `split`'s is.
+  * the resumed run ends cleanly with exactly the uninterrupted run's steps (on its rank count), none lost or
+    repeated;
+  * term, resumed: rows up to S are `whole`'s; after S its loads lie no farther from `split`'s than the rank count
+    moves the run (`whole2` against `whole`, matched by row). Until 2026-12-22 the criterion was "no farther from
+    `whole` than `split` is", which became a coin toss once a resumed run and the run split there were the same
+    run up to round-off (doc/checkpoints.md, "Run boundaries").
 usage: python3 -m pytest run_hload_signal.py --particles N --d-end D_END --ckpt-every CKPT   (lmp, shellfe, mpiexec
        from DSPILE_LMP / DSPILE_SHELLFE / DSPILE_MPIEXEC). The runs are module fixtures.
 """
@@ -34,7 +40,7 @@ import time
 import pytest
 
 from dspile_checks import (SRC, hload_checkpoint_size, hload_cmd, hload_loads, hload_steps,
-                          largest_load_difference, run, run_hload)
+                          largest_load_difference, read_csv, run, run_hload)
 
 GUARD = 600.0
 RESUME_POINT = os.path.join(SRC, 'scripts', 'resume_point.py')
@@ -58,6 +64,24 @@ def whole(size, top):
     out, rc, text = run_hload('whole', top, n, d_end, *ck, guard=GUARD)
     assert rc == 0, f'uninterrupted run did not end cleanly (exit {rc}):\n' + text[-2000:]
     return out, hload_loads(out)
+
+
+@pytest.fixture(scope='module')
+def whole2(size, top):
+    n, d_end, ck = size
+    out, rc, text = run_hload('whole2', top, n, d_end, *ck, guard=GUARD, np=2)
+    assert rc == 0, f'uninterrupted run on 2 ranks did not end cleanly (exit {rc}):\n' + text[-2000:]
+    return out, hload_loads(out)
+
+
+def load_rows(out):
+    """(head displacement [mm], load [N]) of load_displacement.csv, in file order"""
+    return [(float(r['head_disp_mm']), float(r['load_N'])) for r in read_csv(os.path.join(out, 'load_displacement.csv'))]
+
+
+def reference(stopped, request):
+    """the uninterrupted run on the stopped run's rank count"""
+    return request.getfixturevalue('whole' if stopped.np == 1 else 'whole2')
 
 
 class Stopped:
@@ -153,7 +177,8 @@ def test_the_partner_was_shut_down_by_the_dem_side(stopped):
         f'no shutdown summary of the partner:\n{stopped.text[-1500:]}'
 
 
-def test_no_row_lost_before_the_stop(stopped, whole):
+def test_no_row_lost_before_the_stop(stopped, request):
+    whole = reference(stopped, request)
     step = stopped.require_stop()
     raw = open(os.path.join(stopped.out, 'load_displacement.csv')).read()
     got = hload_steps(stopped.out)
@@ -191,7 +216,7 @@ def test_sigterm_resumed_rows_up_to_the_stop_are_the_uninterrupted_runs(term_res
     assert all(lk.get(s) == lw[s] for s in lw if s <= step)
 
 
-def test_sigterm_resumed_no_farther_than_a_run_boundary(term_resumed, term, size, top, whole):
+def test_sigterm_resumed_is_the_run_split_there(term_resumed, term, size, top, whole, whole2):
     step, lk = term_resumed
     n, d_end, _ = size
     lw = whole[1]
@@ -202,12 +227,17 @@ def test_sigterm_resumed_no_farther_than_a_run_boundary(term_resumed, term, size
     assert rc == 0, f'the run split at the stop step did not end cleanly (exit {rc}):\n' + text[-2000:]
     lsp = hload_loads(split)
     after = [s for s in lw if s > step]
-    d_resume = largest_load_difference(lk, lw, after)
+    d_to_split = largest_load_difference(lk, lsp, after)
     d_boundary = largest_load_difference(lsp, lw, after)
-    print(f'     largest load difference after step {step}: resumed - uninterrupted {d_resume:.4g} N; '
-          f'split - uninterrupted {d_boundary:.4g} N (load at the end {lw[max(lw)]:.4g} N)')
-    assert d_resume <= d_boundary, f'resumed {d_resume} N from the uninterrupted run, a run boundary {d_boundary} N'
+    rows1, rows2 = load_rows(whole[0]), load_rows(whole2[0])
+    assert [h for h, _ in rows1] == [h for h, _ in rows2], 'the 2-rank run has other head displacements'
+    d_ranks = max((abs(a[1] - b[1]) for a, b in zip(rows1[-len(after):], rows2[-len(after):])), default=0.0)
+    print(f'     largest load difference after step {step}: resumed - split there {d_to_split:.4g} N; split - '
+          f'uninterrupted {d_boundary:.4g} N; 2 ranks - 1 rank {d_ranks:.4g} N (load at the end {lw[max(lw)]:.4g} N)')
+    assert d_to_split <= d_ranks, \
+        f'resumed {d_to_split} N from the run split at the stop step, farther than the rank count moves the run ' \
+        f'({d_ranks} N)'
 
 
-def test_sigusr1_two_ranks_resumed_has_the_uninterrupted_runs_steps(usr1_resumed, usr1, whole):
-    assert hload_steps(usr1.out) == hload_steps(whole[0]), f'{hload_steps(usr1.out)}'
+def test_sigusr1_two_ranks_resumed_has_the_uninterrupted_runs_steps(usr1_resumed, usr1, whole2):
+    assert hload_steps(usr1.out) == hload_steps(whole2[0]), f'{hload_steps(usr1.out)} vs {hload_steps(whole2[0])}'
