@@ -43,7 +43,6 @@ usage: python3 -m pytest run_hload_resume.py --particles N --d-end D_END --ckpt-
 import os
 import random
 import shutil
-import signal
 import subprocess
 import sys
 import time
@@ -51,7 +50,7 @@ import time
 import pytest
 
 from dspile_checks import (SHELLFE, SRC, hload_checkpoint_size, hload_cmd, hload_loads, hload_steps, kill_session,
-                          largest_load_difference, read_csv, run, run_hload, run_log)
+                          largest_load_difference, largest_row_difference, run, run_hload, run_log)
 
 GUARD = 600.0
 RESUME_POINT = os.path.join(SRC, 'scripts', 'resume_point.py')
@@ -212,15 +211,7 @@ def ranks2(size, top, whole, after):
     n, d_end, ck = size
     out, rc, text = run_hload('ranks2', top, n, d_end, *ck, guard=GUARD, np=2)
     assert rc == 0, f'the uninterrupted run on 2 ranks did not end cleanly (exit {rc}):\n' + text[-2000:]
-    # matched by row (the head displacement), not by step: on 2 ranks the preparation may take another number
-    # of confinement runs, and the loading then starts at another step
-    rows = [[(float(r['head_disp_mm']), float(r['load_N'])) for r in read_csv(os.path.join(o, 'load_displacement.csv'))]
-            for o in (whole[0], out)]
-    assert [h for h, _ in rows[0]] == [h for h, _ in rows[1]], \
-        f'the 2-rank run has other head displacements: {[h for h, _ in rows[1]]}'
-    n_after = len(after)
-    d = max((abs(a[1] - b[1]) for a, b in zip(rows[0][-n_after:], rows[1][-n_after:])), default=0.0)
-    return out, hload_loads(out), d
+    return out, hload_loads(out), largest_row_difference(out, whole[0], len(after))
 
 
 @pytest.fixture(scope='module')

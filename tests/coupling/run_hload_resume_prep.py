@@ -56,7 +56,7 @@ import time
 import pytest
 
 from dspile_checks import (HLOAD_PREP_SETUP, HLOAD_TEST_SETUP, SRC, hload_checkpoint_size, hload_cmd, kill_session,
-                           option, read_csv, run, run_hload)
+                           hload_load_rows, option, run, run_hload)
 
 GUARD = 600.0
 RESUME_POINT = os.path.join(SRC, 'scripts', 'resume_point.py')
@@ -91,11 +91,6 @@ def prep_run(tag, top, size, method, *extra, np=1):
     return out
 
 
-def load_rows(out):
-    """(head displacement [mm], load [N]) of load_displacement.csv, in file order"""
-    return [(float(r['head_disp_mm']), float(r['load_N'])) for r in read_csv(os.path.join(out, 'load_displacement.csv'))]
-
-
 def largest_difference(rows, reference):
     """max |load - reference load| over the rows, matched by their place (the same head displacement)"""
     return max(abs(a[1] - b[1]) for a, b in zip(rows, reference))
@@ -114,7 +109,7 @@ def single(size, top, method):
 @pytest.fixture(scope='module')
 def ranks2(size, top, method, whole):
     out = prep_run('ranks2', top, size, method, *size[2], np=2)
-    return largest_difference(load_rows(out), load_rows(whole))
+    return largest_difference(hload_load_rows(out), hload_load_rows(whole))
 
 
 def test_checkpoints_do_not_change_the_run(whole, single):
@@ -284,7 +279,7 @@ def resumed(size, method, stopped):
     print(f'resumed from step {s} on {np} DEM rank(s): {secs:.1f} s')
     assert rc == 0, f'the run resumed from step {s} did not end cleanly (exit {rc}):\n' + text[-2500:]
     assert f'resume: the preparation from step {s}' in text
-    return load_rows(out)
+    return hload_load_rows(out)
 
 
 @pytest.fixture(scope='module')
@@ -295,7 +290,7 @@ def splits(size, top, method):
     def split_at(s):
         if s not in made:
             out = prep_run(f'split_{s}', top, size, method, '-var', 'ckpt_every', '0', '-var', 'prep_split', str(s))
-            made[s] = out, load_rows(out)
+            made[s] = out, hload_load_rows(out)
         return made[s]
     return split_at
 
@@ -303,7 +298,7 @@ def splits(size, top, method):
 @pytest.mark.parametrize('case', ['killed', 'term', 'term_on2ranks'])
 def test_resumed_preparation(request, size, method, whole, ranks2, splits, case):
     stopped = request.getfixturevalue(case)
-    rows, ref = resumed(size, method, stopped), load_rows(whole)
+    rows, ref = resumed(size, method, stopped), hload_load_rows(whole)
     steps = [int(l.split(',')[0]) for l in open(os.path.join(stopped[0], 'load_displacement.csv')) if l[:1].isdigit()]
     assert len(steps) == len(set(steps)) == len(ref) and steps == sorted(steps), \
         f'{case}: rows lost or repeated: steps {steps}, {len(ref)} rows uninterrupted'

@@ -40,7 +40,7 @@ import time
 import pytest
 
 from dspile_checks import (SRC, hload_checkpoint_size, hload_cmd, hload_loads, hload_steps,
-                          largest_load_difference, read_csv, run, run_hload)
+                          largest_load_difference, largest_row_difference, run, run_hload)
 
 GUARD = 600.0
 RESUME_POINT = os.path.join(SRC, 'scripts', 'resume_point.py')
@@ -72,11 +72,6 @@ def whole2(size, top):
     out, rc, text = run_hload('whole2', top, n, d_end, *ck, guard=GUARD, np=2)
     assert rc == 0, f'uninterrupted run on 2 ranks did not end cleanly (exit {rc}):\n' + text[-2000:]
     return out, hload_loads(out)
-
-
-def load_rows(out):
-    """(head displacement [mm], load [N]) of load_displacement.csv, in file order"""
-    return [(float(r['head_disp_mm']), float(r['load_N'])) for r in read_csv(os.path.join(out, 'load_displacement.csv'))]
 
 
 def reference(stopped, request):
@@ -229,9 +224,7 @@ def test_sigterm_resumed_is_the_run_split_there(term_resumed, term, size, top, w
     after = [s for s in lw if s > step]
     d_to_split = largest_load_difference(lk, lsp, after)
     d_boundary = largest_load_difference(lsp, lw, after)
-    rows1, rows2 = load_rows(whole[0]), load_rows(whole2[0])
-    assert [h for h, _ in rows1] == [h for h, _ in rows2], 'the 2-rank run has other head displacements'
-    d_ranks = max((abs(a[1] - b[1]) for a, b in zip(rows1[-len(after):], rows2[-len(after):])), default=0.0)
+    d_ranks = largest_row_difference(whole2[0], whole[0], len(after))
     print(f'     largest load difference after step {step}: resumed - split there {d_to_split:.4g} N; split - '
           f'uninterrupted {d_boundary:.4g} N; 2 ranks - 1 rank {d_ranks:.4g} N (load at the end {lw[max(lw)]:.4g} N)')
     assert d_to_split <= d_ranks, \

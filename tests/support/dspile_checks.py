@@ -329,6 +329,23 @@ def hload_steps(out):
         return [int(l.split(',')[0]) for l in f if l[:1].isdigit()]
 
 
+def hload_load_rows(out):
+    """(head displacement [mm], load [N]) of an in.hload run's load_displacement.csv, in file order"""
+    return [(float(r['head_disp_mm']), float(r['load_N'])) for r in read_csv(os.path.join(out, 'load_displacement.csv'))]
+
+
+def largest_row_difference(out, reference, last=None):
+    """max |load - reference load| [N] over the rows of two in.hload runs matched by their place, which must be the
+    same head displacements (not by step: a preparation on another rank count may take another number of
+    confinement runs, and its loading then starts at another step); over the last `last` rows only if given"""
+    rows, ref = hload_load_rows(out), hload_load_rows(reference)
+    assert [h for h, _ in rows] == [h for h, _ in ref], \
+        f'{out} has other head displacements than {reference}: {[h for h, _ in rows]}'
+    if last is not None:
+        rows, ref = (rows[-last:], ref[-last:]) if last > 0 else ([], [])
+    return max((abs(a[1] - b[1]) for a, b in zip(rows, ref)), default=0.0)
+
+
 def largest_load_difference(loads, reference, steps):
     """max over steps of |loads[s] - reference[s]| [N] (step -> load dicts of hload_loads; a step missing from
     loads counts as infinitely far), 0 with no steps: how far a resumed or split run strays from the reference"""
